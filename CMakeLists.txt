@@ -35,6 +35,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 
 add_subdirectory(libgnss)
+add_subdirectory(libtolling)
 add_subdirectory(proto)
 add_subdirectory(services)
 

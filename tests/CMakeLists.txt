@@ -16,12 +16,19 @@ foreach(script ${CLI_TEST_SCRIPTS})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
 endforeach()
 
-# libtolling suites (the fix store).
+# libtolling suites (map import, store).
 file(GLOB_RECURSE TOLLING_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libtolling/*.cpp)
-find_package(SQLite3 REQUIRED)
-find_package(Threads REQUIRED)
-add_executable(tolling_tests ${TOLLING_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/libtolling/store/sqlite_fix_store.cpp)
-target_include_directories(tolling_tests PRIVATE ${CMAKE_SOURCE_DIR}/libtolling)
-target_link_libraries(tolling_tests PRIVATE urbantoll_warnings GTest::gtest_main SQLite::SQLite3 Threads::Threads)
+add_executable(tolling_tests ${TOLLING_TEST_SOURCES})
+target_link_libraries(tolling_tests PRIVATE urbantoll::tolling urbantoll_warnings GTest::gtest_main)
+target_compile_definitions(tolling_tests PRIVATE URBANTOLL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(tolling_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# Simulator suites (ray tracer, scenes, signals, traffic, outputs).
+file(GLOB_RECURSE SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
+if(SIM_TEST_SOURCES)
+  add_executable(sim_tests ${SIM_TEST_SOURCES})
+  target_link_libraries(sim_tests PRIVATE urbantoll::sim urbantoll_warnings GTest::gtest_main)
+  target_compile_definitions(sim_tests PRIVATE URBANTOLL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
 add_subdirectory(interop)

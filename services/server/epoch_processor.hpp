@@ -13,7 +13,7 @@
 #include "server/rejection_log.hpp"
 #include "server/shard_pool.hpp"
 #include "server/vehicle_registry.hpp"
-#include "store/fix_store.hpp"
+#include "tolling/store/fix_store.hpp"
 
 namespace urbantoll::server {
 

@@ -26,7 +26,7 @@
 #include "server/rejection_log.hpp"
 #include "server/server_config.hpp"
 #include "server/shard_pool.hpp"
-#include "store/sqlite_fix_store.hpp"
+#include "tolling/store/sqlite_fix_store.hpp"
 
 namespace urbantoll::cli {
 namespace {

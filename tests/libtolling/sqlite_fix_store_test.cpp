@@ -1,4 +1,4 @@
-#include "store/sqlite_fix_store.hpp"
+#include "tolling/store/sqlite_fix_store.hpp"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>

@@ -12,7 +12,7 @@
 #include <string>
 #include <thread>
 
-#include "store/fix_store.hpp"
+#include "tolling/store/fix_store.hpp"
 
 struct sqlite3;
 struct sqlite3_stmt;

@@ -1,4 +1,4 @@
-#include "store/sqlite_fix_store.hpp"
+#include "tolling/store/sqlite_fix_store.hpp"
 
 #include <sqlite3.h>
 
