@@ -3,6 +3,7 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE urbantoll::gnss urbantoll_warnings benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE urbantoll::gnss urbantoll::tolling urbantoll::sim urbantoll_warnings
+    benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE URBANTOLL_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
 endforeach()
