@@ -1,5 +1,6 @@
 #include "server/epoch_processor.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -54,6 +55,21 @@ bool EpochProcessor::in_time_window(double t) {
   return true;
 }
 
+void EpochProcessor::tick(std::chrono::steady_clock::time_point now) {
+  if (ctx_.idle_timeout_s <= 0) return;
+  // Sweep a tenth of the timeout apart (at least a second): a vehicle leaves at most 10 % late.
+  const auto timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(ctx_.idle_timeout_s));
+  if (now - last_sweep_ <
+      std::max<std::chrono::steady_clock::duration>(timeout / 10, std::chrono::seconds(1)))
+    return;
+  last_sweep_ = now;
+  const std::size_t n = vehicles_.evict_idle(now - timeout, [this](const std::string& id) {
+    ctx_.publisher->forget(id);  // frees the fix writer's instance of that vehicle
+  });
+  if (n > 0) ctx_.metrics->vehicles_evicted.fetch_add(n, std::memory_order_relaxed);
+}
+
 void EpochProcessor::process(EpochItem& item) {
   using service::EpochRejection;
   ServerMetrics& m = *ctx_.metrics;
@@ -62,7 +78,9 @@ void EpochProcessor::process(EpochItem& item) {
   if (const EpochRejection r = service::from_dds(s, epoch_); r != EpochRejection::None) return reject(r, s);
 
   const std::string id = s.vehicle_id().to_string();
+  if (!ctx_.admission->admits(id)) return reject(EpochRejection::UnknownVehicle, s);
   VehicleState& v = vehicles_.get(id);
+  v.last_seen = item.taken;
   const std::uint64_t seq = s.sequence_number();
   if (v.has_seq && seq == v.last_seq) return reject(EpochRejection::Duplicate, s);
   if (v.has_seq && seq < v.last_seq) return reject(EpochRejection::OutOfOrder, s);

@@ -1,8 +1,9 @@
-// What a shard worker does with one epoch: validate (service::from_dds), sequence and time
-// checks, solve with the vehicle's engine on the current ephemeris snapshot, publish, store.
+// What a shard worker does with one epoch: validate (service::from_dds), admission, sequence and
+// time checks, solve with the vehicle's engine on the current ephemeris snapshot, publish, store.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 
 #include "gnss/integrity/thresholds.hpp"
@@ -12,6 +13,7 @@
 #include "server/metrics.hpp"
 #include "server/rejection_log.hpp"
 #include "server/shard_pool.hpp"
+#include "server/vehicle_allow_list.hpp"
 #include "server/vehicle_registry.hpp"
 #include "tolling/store/fix_store.hpp"
 
@@ -22,6 +24,8 @@ struct ProcessingContext {
   gnss::PositionEngineOptions engine_options;
   std::shared_ptr<const gnss::IntegrityThresholds> thresholds;
   double time_window_s = 86400.0;
+  double idle_timeout_s = 600.0;  // vehicles silent this long are evicted (0 = never)
+  const VehicleAdmission* admission = nullptr;
   ServerMetrics* metrics = nullptr;
   EphemerisBook* ephemerides = nullptr;
   FixPublisher* publisher = nullptr;
@@ -34,6 +38,8 @@ class EpochProcessor {
  public:
   explicit EpochProcessor(const ProcessingContext& ctx) : ctx_(ctx) {}
   void process(EpochItem& item);
+  /// Periodic work of the shard (ShardPool::Tick): evicts idle vehicles.
+  void tick(std::chrono::steady_clock::time_point now);
   const VehicleRegistry& vehicles() const { return vehicles_; }
 
  private:
@@ -43,6 +49,7 @@ class EpochProcessor {
   const ProcessingContext& ctx_;
   VehicleRegistry vehicles_;
   gnss::ObsEpoch epoch_;  // reused: large fixed-capacity buffers
+  std::chrono::steady_clock::time_point last_sweep_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace urbantoll::server

@@ -4,6 +4,7 @@
 #include <urbantoll.h>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <string>
 
 #include "server/metrics.hpp"
 
@@ -14,6 +15,9 @@ class FixPublisher {
   FixPublisher(eprosima::fastdds::dds::DataWriter* writer, ServerMetrics& metrics)
       : writer_(writer), metrics_(metrics) {}
   bool publish(dds::PositionFix& fix);
+  /// Unregisters the vehicle's instance (an evicted vehicle): readers see it NOT_ALIVE and the
+  /// writer drops its per-instance state.
+  void forget(const std::string& vehicle_id);
 
  private:
   eprosima::fastdds::dds::DataWriter* writer_;

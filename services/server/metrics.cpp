@@ -80,6 +80,15 @@ std::string render_prometheus(const ServerMetrics& m, const MetricGauges& g) {
           m.ephemerides_rejected.load(std::memory_order_relaxed));
   counter(out, "urbantoll_ionosphere_total", "Ionosphere coefficient samples accepted.",
           m.ionosphere.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_vehicles_evicted_total", "Vehicles dropped after the idle timeout.",
+          m.vehicles_evicted.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_fix_instances_unregistered_total",
+          "PositionFix instances unregistered (evicted vehicles).",
+          m.fix_instances_unregistered.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_allow_list_reloads_total", "Allow-list reloads (SIGHUP) that succeeded.",
+          m.allow_list_reloads.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_allow_list_reload_errors_total", "Allow-list reloads that failed (old list kept).",
+          m.allow_list_reload_errors.load(std::memory_order_relaxed));
   out +=
       "# HELP urbantoll_queue_depth Epochs waiting in each shard queue.\n"
       "# TYPE urbantoll_queue_depth gauge\n";
@@ -94,6 +103,12 @@ std::string render_prometheus(const ServerMetrics& m, const MetricGauges& g) {
       "# TYPE urbantoll_vehicles_tracked gauge\n";
   line(out, "urbantoll_vehicles_tracked", "",
        g.vehicles_tracked ? static_cast<double>(g.vehicles_tracked()) : 0.0);
+  if (g.allow_list_size) {
+    out +=
+        "# HELP urbantoll_allow_list_vehicles Vehicle ids in the allow-list.\n"
+        "# TYPE urbantoll_allow_list_vehicles gauge\n";
+    line(out, "urbantoll_allow_list_vehicles", "", static_cast<double>(g.allow_list_size()));
+  }
   out +=
       "# HELP urbantoll_stage_latency_seconds Latency per stage: queue (taken from DDS to worker), solve, "
       "store (append to commit), end_to_end (publisher clock to fix written; needs synchronised clocks).\n"

@@ -41,6 +41,10 @@ struct ServerMetrics {
   std::atomic<std::uint64_t> ephemerides{0};
   std::atomic<std::uint64_t> ephemerides_rejected{0};
   std::atomic<std::uint64_t> ionosphere{0};
+  std::atomic<std::uint64_t> vehicles_evicted{0};
+  std::atomic<std::uint64_t> fix_instances_unregistered{0};
+  std::atomic<std::uint64_t> allow_list_reloads{0};
+  std::atomic<std::uint64_t> allow_list_reload_errors{0};
   LatencyHistogram queue_wait, solve, store, end_to_end;
 
   void reject(service::EpochRejection r) {
@@ -53,6 +57,7 @@ struct ServerMetrics {
 struct MetricGauges {
   std::function<std::vector<std::size_t>()> queue_depths;
   std::function<std::size_t()> vehicles_tracked;
+  std::function<std::size_t()> allow_list_size;  // empty = no allow-list
 };
 
 /// Prometheus text format 0.0.4.

@@ -1,7 +1,7 @@
 // `urbantoll serve`: the DDS positioning server (issue 3). Parses the options, wires the parts
 // (services/server/*) together, waits for SIGINT / SIGTERM (sigtimedwait on the main thread,
-// the signals blocked in every thread) or --duration, then shuts down in order: stop taking
-// samples, drain the shard queues, flush the store, print a summary.
+// the signals blocked in every thread) or --duration, reloads the allow-list on SIGHUP, then
+// shuts down in order: stop taking samples, drain the shard queues, flush the store, summary.
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -26,6 +26,7 @@
 #include "server/rejection_log.hpp"
 #include "server/server_config.hpp"
 #include "server/shard_pool.hpp"
+#include "server/vehicle_allow_list.hpp"
 #include "tolling/store/sqlite_fix_store.hpp"
 
 namespace urbantoll::cli {
@@ -33,13 +34,14 @@ namespace {
 
 using server::ServerConfig;
 
-/// Blocks SIGINT and SIGTERM in this thread and every thread started after it; restores.
+/// Blocks SIGINT, SIGTERM and SIGHUP in this thread and every thread started after it; restores.
 class BlockedSignals {
  public:
   BlockedSignals() {
     sigemptyset(&set_);
     sigaddset(&set_, SIGINT);
     sigaddset(&set_, SIGTERM);
+    sigaddset(&set_, SIGHUP);
     pthread_sigmask(SIG_BLOCK, &set_, &old_);
   }
   ~BlockedSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
@@ -81,6 +83,11 @@ int run_serve(const ServerConfig& cfg) {
   ctx.thresholds = std::make_shared<const gnss::IntegrityThresholds>(engine_options.p_false_alarm,
                                                                      engine_options.p_missed_detection);
   ctx.time_window_s = cfg.time_window_s;
+  ctx.idle_timeout_s = cfg.idle_timeout_s;
+  server::VehicleAdmission admission(cfg.allow_list);
+  if (admission.enabled())
+    spdlog::info("serve: allow-list {}: {} vehicles admitted", cfg.allow_list, admission.size());
+  ctx.admission = &admission;
 
   store::SqliteFixStoreOptions so;
   so.on_row_committed = [&metrics](double s) { metrics.store.observe(s); };
@@ -99,16 +106,19 @@ int run_serve(const ServerConfig& cfg) {
 
   std::vector<std::unique_ptr<server::EpochProcessor>> processors;
   std::vector<server::ShardPool::Handler> handlers;
+  std::vector<server::ShardPool::Tick> ticks;
   for (int i = 0; i < cfg.workers; ++i) {
     processors.push_back(std::make_unique<server::EpochProcessor>(ctx));
     handlers.emplace_back([p = processors.back().get()](server::EpochItem& item) { p->process(item); });
+    ticks.emplace_back(
+        [p = processors.back().get()](std::chrono::steady_clock::time_point now) { p->tick(now); });
   }
   auto vehicles = [&processors] {
     std::size_t n = 0;
     for (const auto& p : processors) n += p->vehicles().size();
     return n;
   };
-  server::ShardPool pool(std::move(handlers), cfg.queue_capacity);
+  server::ShardPool pool(std::move(handlers), cfg.queue_capacity, std::move(ticks));
   server::EphemerisSubscriber eph_subscriber(dds.ephemeris_reader(), dds.ionosphere_reader(), book, metrics);
   server::EpochSubscriber epoch_subscriber(dds.epoch_reader(), pool, metrics, cfg.null_sink);
   if (cfg.null_sink) spdlog::warn("serve: --null-sink: epochs are only counted (no fixes, no store)");
@@ -118,6 +128,7 @@ int run_serve(const ServerConfig& cfg) {
     server::MetricGauges gauges;
     gauges.queue_depths = [&pool] { return pool.depths(); };
     gauges.vehicles_tracked = vehicles;
+    if (admission.enabled()) gauges.allow_list_size = [&admission] { return admission.size(); };
     http = std::make_unique<server::MetricsServer>(
         cfg.metrics_port, [&metrics, gauges] { return server::render_prometheus(metrics, gauges); });
   }
@@ -129,7 +140,20 @@ int run_serve(const ServerConfig& cfg) {
 
   const char* why = "duration elapsed";
   for (;;) {
-    if (const int sig = signals.wait_for(std::chrono::milliseconds(20)); sig != 0) {
+    if (const int sig = signals.wait_for(std::chrono::milliseconds(20)); sig == SIGHUP) {
+      if (!admission.enabled()) {
+        spdlog::info("serve: SIGHUP: no allow-list configured, nothing to reload");
+      } else {
+        try {
+          const std::size_t n = admission.reload();
+          metrics.allow_list_reloads.fetch_add(1);
+          spdlog::info("serve: SIGHUP: allow-list {} reloaded, {} vehicles", cfg.allow_list, n);
+        } catch (const std::exception& e) {
+          metrics.allow_list_reload_errors.fetch_add(1);
+          spdlog::error("serve: SIGHUP: {} (the previous allow-list stays in force)", e.what());
+        }
+      }
+    } else if (sig != 0) {
       why = sig == SIGINT ? "SIGINT" : "SIGTERM";
       break;
     }
@@ -181,7 +205,8 @@ std::function<int()> add_serve_command(CLI::App& app) {
     ServerConfig flags;
     std::string config;
     std::string nav;
-    CLI::Option *domain, *db, *workers, *metrics_port, *nav_opt, *mode, *profile, *duration;
+    CLI::Option *domain, *db, *workers, *metrics_port, *nav_opt, *mode, *profile, *duration, *allow_list,
+        *idle_timeout;
   };
   auto p = std::make_shared<Parsed>();
   CLI::App* s = app.add_subcommand("serve", "Run the DDS positioning server");
@@ -202,6 +227,12 @@ std::function<int()> add_serve_command(CLI::App& app) {
   p->duration =
       s->add_option("--duration", f.duration_s, "Stop after this many seconds (0 = until SIGINT/SIGTERM)")
           ->capture_default_str();
+  p->allow_list =
+      s->add_option("--allow-list", f.allow_list,
+                    "File of admitted vehicle ids (one per line, # comments); reloaded on SIGHUP");
+  p->idle_timeout =
+      s->add_option("--idle-timeout", f.idle_timeout_s, "Evict vehicles silent this many seconds (0 = never)")
+          ->capture_default_str();
   // Hidden (bench/e2e_throughput.sh): same reader and QoS, epochs only counted.
   s->add_flag("--null-sink", p->flags.null_sink, "")->group("");
   return [p] {
@@ -216,6 +247,8 @@ std::function<int()> add_serve_command(CLI::App& app) {
     if (p->mode->count()) cfg.mode = given.mode;
     if (p->profile->count()) cfg.profile = given.profile;
     if (p->duration->count()) cfg.duration_s = given.duration_s;
+    if (p->allow_list->count()) cfg.allow_list = given.allow_list;
+    if (p->idle_timeout->count()) cfg.idle_timeout_s = given.idle_timeout_s;
     cfg.null_sink = given.null_sink;
     return run_serve(cfg);
   };

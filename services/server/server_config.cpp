@@ -38,6 +38,10 @@ void load_json_config(const std::string& path, ServerConfig& cfg) {
         cfg.queue_capacity = value.get<std::size_t>();
       } else if (key == "time-window" || key == "time_window") {
         cfg.time_window_s = value.get<double>();
+      } else if (key == "allow-list" || key == "allow_list") {
+        cfg.allow_list = value.get<std::string>();
+      } else if (key == "idle-timeout" || key == "idle_timeout") {
+        cfg.idle_timeout_s = value.get<double>();
       } else {
         throw std::runtime_error("unknown key \"" + key + "\"");
       }
@@ -57,6 +61,7 @@ void validate(const ServerConfig& cfg) {
   if (cfg.duration_s < 0) throw std::invalid_argument("duration must be >= 0");
   if (cfg.queue_capacity < 1) throw std::invalid_argument("queue-capacity must be >= 1");
   if (!(cfg.time_window_s > 0)) throw std::invalid_argument("time-window must be > 0");
+  if (!(cfg.idle_timeout_s >= 0)) throw std::invalid_argument("idle-timeout must be >= 0");
   (void)gnss::solve_mode_from_string(cfg.mode);  // throws for an unknown mode
   if (cfg.db.empty()) throw std::invalid_argument("db must not be empty");
 }

@@ -1,5 +1,6 @@
 // Configuration of `urbantoll serve`: defaults, a JSON file with the flag names as keys
-// ("domain", "db", "workers", "metrics-port", "nav", "mode", "profile", "duration"), then flags.
+// ("domain", "db", "workers", "metrics-port", "nav", "mode", "profile", "duration",
+// "allow-list", "idle-timeout", ...), then flags.
 #pragma once
 
 #include <string>
@@ -20,6 +21,8 @@ struct ServerConfig {
   double duration_s = 0.0;             // 0 = until SIGINT / SIGTERM
   std::size_t queue_capacity = 20000;  // epochs per shard queue before the reader waits
   double time_window_s = 86400.0;      // epochs farther than this from the newest are rejected
+  std::string allow_list;              // file of admitted vehicle ids, empty = admit every valid id
+  double idle_timeout_s = 600.0;       // evict vehicles silent this long (0 = never)
   bool null_sink = false;              // hidden --null-sink: take and count epochs only (bench)
 };
 

@@ -4,11 +4,12 @@
 
 namespace urbantoll::server {
 
-ShardPool::ShardPool(std::vector<Handler> handlers, std::size_t capacity_per_shard)
+ShardPool::ShardPool(std::vector<Handler> handlers, std::size_t capacity_per_shard, std::vector<Tick> ticks)
     : capacity_(capacity_per_shard < 1 ? 1 : capacity_per_shard) {
-  for (auto& h : handlers) {
+  for (std::size_t i = 0; i < handlers.size(); ++i) {
     auto s = std::make_unique<Shard>();
-    s->handler = std::move(h);
+    s->handler = std::move(handlers[i]);
+    if (i < ticks.size()) s->tick = std::move(ticks[i]);
     shards_.push_back(std::move(s));
   }
   for (auto& s : shards_) s->worker = std::thread([this, p = s.get()] { run(*p); });
@@ -63,14 +64,17 @@ void ShardPool::run(Shard& s) {
   for (;;) {
     {
       std::unique_lock lock(s.mutex);
-      s.not_empty.wait(lock, [&] { return !s.queue.empty() || s.closing; });
-      if (s.queue.empty()) return;  // closing and drained
+      s.not_empty.wait_for(lock, std::chrono::seconds(1), [&] { return !s.queue.empty() || s.closing; });
+      if (s.queue.empty() && s.closing) return;  // closing and drained
       batch.swap(s.queue);
       s.depth.store(0, std::memory_order_relaxed);
     }
-    s.not_full.notify_all();
-    for (auto& item : batch) s.handler(item);
-    batch.clear();
+    if (!batch.empty()) {
+      s.not_full.notify_all();
+      for (auto& item : batch) s.handler(item);
+      batch.clear();
+    }
+    if (s.tick) s.tick(std::chrono::steady_clock::now());
   }
 }
 

@@ -1,5 +1,6 @@
 // Worker threads with one bounded FIFO each; an epoch goes to the shard of its vehicle (hash of
 // the id), so each vehicle is handled by one thread, in arrival order, without locks on its state.
+// Each worker also runs its shard's periodic task (eviction) at least once a second.
 #pragma once
 
 #include <urbantoll.h>
@@ -26,8 +27,10 @@ struct EpochItem {
 class ShardPool {
  public:
   using Handler = std::function<void(EpochItem&)>;
-  /// handlers[i] runs on worker i (handlers.size() workers).
-  ShardPool(std::vector<Handler> handlers, std::size_t capacity_per_shard);
+  using Tick = std::function<void(std::chrono::steady_clock::time_point now)>;
+  /// handlers[i] runs on worker i (handlers.size() workers); ticks[i], when given, on the same
+  /// worker after each batch and after a second without epochs.
+  ShardPool(std::vector<Handler> handlers, std::size_t capacity_per_shard, std::vector<Tick> ticks = {});
   ~ShardPool();  // drain_and_stop()
   ShardPool(const ShardPool&) = delete;
   ShardPool& operator=(const ShardPool&) = delete;
@@ -48,6 +51,7 @@ class ShardPool {
     std::atomic<std::size_t> depth{0};
     bool closing = false;
     Handler handler;
+    Tick tick;
     std::thread worker;
   };
   void run(Shard& s);
