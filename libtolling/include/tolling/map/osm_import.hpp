@@ -1,0 +1,67 @@
+// OpenStreetMap import: drivable ways become road segments with shared junction nodes, buildings
+// (closed ways and multipolygons) become extruded footprints, all in the local ENU frame of an origin.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "gnss/frames/frames.hpp"
+#include "tolling/map/city_map.hpp"
+
+namespace urbantoll::map {
+
+struct OsmImportOptions {
+  /// ENU origin (radians, metres). Default: centre of the bounding box of all nodes in the file,
+  /// at default_origin_height_m.
+  std::optional<gnss::Geodetic> origin;
+  double default_origin_height_m = 0.0;
+  bool include_private_access = false;      // import access=no/private ways too
+  double storey_height_m = 3.0;             // building:levels (+ roof:levels) x storey height
+  bool count_roof_levels = true;            // add roof:levels to building:levels
+  double default_building_height_m = 10.0;  // per-city default when no height/levels tag
+  double lane_width_m = 3.25;               // width = lanes x lane width when there is no width tag
+  double min_footprint_area_m2 = 1.0;       // smaller footprints (after repair) are dropped
+  bool import_roads = true;
+  bool import_buildings = true;
+};
+
+/// What the import read, kept and dropped (and why).
+struct ImportReport {
+  // roads
+  std::int64_t highway_ways_read = 0;     // ways with any highway tag
+  std::int64_t ways_kept = 0;             // drivable ways that produced at least one segment
+  std::int64_t ways_not_drivable = 0;     // highway class not in the drivable list
+  std::int64_t ways_area = 0;             // area=yes
+  std::int64_t ways_no_access = 0;        // access=no/private (when not included)
+  std::int64_t ways_missing_nodes = 0;    // drivable ways referencing nodes absent from the file
+  std::int64_t ways_without_segment = 0;  // drivable ways left with no segment
+  std::int64_t segments = 0;
+  std::int64_t segments_skipped_missing_nodes = 0;
+  std::int64_t road_nodes = 0;
+  std::int64_t junctions = 0;  // road nodes shared by two or more ways
+  // buildings
+  std::int64_t buildings_read = 0;      // ways and multipolygon relations tagged building=* (not "no")
+  std::int64_t buildings_kept = 0;      // OSM objects giving at least one footprint
+  std::int64_t footprints = 0;          // Building entries produced (a multipolygon may give several)
+  std::int64_t buildings_repaired = 0;  // invalid footprint made valid by GEOS
+  std::int64_t dropped_not_closed = 0;
+  std::int64_t dropped_missing_nodes = 0;    // closed way referencing nodes absent from the file
+  std::int64_t dropped_missing_members = 0;  // multipolygon with member ways absent from the file
+  std::int64_t dropped_assembly_failed = 0;  // multipolygon rings libosmium could not assemble
+  std::int64_t dropped_degenerate = 0;       // < 3 distinct vertices or area below the minimum
+  std::int64_t dropped_invalid = 0;          // GEOS could not make a valid polygon
+  std::int64_t inner_rings_ignored = 0;      // courtyards are filled (Building has no holes)
+  std::int64_t height_from_tag = 0, height_from_levels = 0, height_from_default = 0;
+  std::int64_t height_tags_unparsed = 0;  // height/levels tags present but not understood
+
+  std::string to_string() const;
+};
+
+/// Reads an OSM file (XML .osm, or any format libosmium reads: .osm.pbf, .osm.bz2, .osm.gz).
+/// Throws std::runtime_error naming the file and the reason for unreadable or malformed input;
+/// single bad objects are skipped and counted in report.
+CityMap load_osm(const std::string& path, const OsmImportOptions& options = {},
+                 ImportReport* report = nullptr);
+
+}  // namespace urbantoll::map

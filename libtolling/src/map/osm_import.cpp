@@ -1,0 +1,498 @@
+// OpenStreetMap import with libosmium: drivable ways -> road segments sharing junction nodes,
+// buildings (closed ways, multipolygons via the area assembler) -> GEOS-cleaned ENU footprints.
+#include "tolling/map/osm_import.hpp"
+
+// libosmium's inline builders trip GCC's middle-end string warnings (false positives).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstringop-overread"
+#include <osmium/area/assembler.hpp>
+#include <osmium/area/multipolygon_manager.hpp>
+#include <osmium/handler.hpp>
+#include <osmium/handler/node_locations_for_ways.hpp>
+#include <osmium/index/map/flex_mem.hpp>
+#include <osmium/io/any_input.hpp>
+#include <osmium/relations/manager_util.hpp>
+#include <osmium/tags/tags_filter.hpp>
+#include <osmium/visitor.hpp>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <unordered_map>
+
+#include "tolling/map/footprint.hpp"
+#include "tolling/map/tag_values.hpp"
+#include "tolling/map/topology.hpp"
+
+namespace urbantoll::map {
+
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+struct ClassDefaults {
+  std::string_view highway;
+  double width_m;
+  int lanes;
+};
+// Carriageway width and lane count by class when neither width nor lanes is tagged
+// (documented in docs/map-import.md). Links: 4.0 m, 1 lane.
+constexpr std::array<ClassDefaults, 9> kClassDefaults{{
+    {"motorway", 7.0, 2},
+    {"trunk", 7.0, 2},
+    {"primary", 7.0, 2},
+    {"secondary", 6.5, 2},
+    {"tertiary", 6.0, 2},
+    {"unclassified", 5.5, 2},
+    {"residential", 5.5, 2},
+    {"living_street", 4.5, 1},
+    {"service", 3.5, 1},
+}};
+constexpr double kLinkWidthM = 4.0;
+
+std::string_view base_class(std::string_view highway) {
+  constexpr std::string_view kLink = "_link";
+  if (highway.size() > kLink.size() && highway.ends_with(kLink)) {
+    return highway.substr(0, highway.size() - kLink.size());
+  }
+  return highway;
+}
+
+const ClassDefaults* class_defaults(std::string_view base) {
+  for (const auto& c : kClassDefaults) {
+    if (c.highway == base) return &c;
+  }
+  return nullptr;
+}
+
+std::string tag(const osmium::TagList& tags, const char* key) {
+  const char* v = tags.get_value_by_key(key);
+  return v == nullptr ? std::string{} : std::string{v};
+}
+
+struct LonLat {
+  double lon_deg = 0.0, lat_deg = 0.0;
+};
+
+struct PendingWay {
+  std::int64_t id = 0;
+  std::vector<std::int64_t> node_ids;
+  std::vector<osmium::Location> locations;
+  std::string highway, name;
+  bool oneway = false, reversed = false;
+  double width_m = 0.0;
+  int lanes = 1;
+};
+
+struct PendingBuilding {
+  std::int64_t id = 0;
+  std::vector<std::vector<LonLat>> outers;
+  double height_m = 0.0;
+  HeightSource source = HeightSource::city_default;
+};
+
+struct Bounds {
+  double min_lon = std::numeric_limits<double>::infinity(), max_lon = -min_lon;
+  double min_lat = min_lon, max_lat = -min_lon;
+  bool empty() const { return !(min_lon <= max_lon); }
+  void add(const osmium::Location& l) {
+    min_lon = std::min(min_lon, l.lon());
+    max_lon = std::max(max_lon, l.lon());
+    min_lat = std::min(min_lat, l.lat());
+    max_lat = std::max(max_lat, l.lat());
+  }
+};
+
+bool is_building(const osmium::TagList& tags) {
+  const char* b = tags.get_value_by_key("building");
+  return b != nullptr && std::string_view{b} != "no";
+}
+
+/// Height from height, else (building:levels [+ roof:levels]) x storey height, else the default.
+void set_height(const osmium::TagList& tags, const OsmImportOptions& options, ImportReport& report,
+                PendingBuilding& b) {
+  const std::string height_tag = tag(tags, "height");
+  const std::string levels_tag = tag(tags, "building:levels");
+  const auto height = parse_metres(height_tag);
+  const auto levels = parse_levels(levels_tag);
+  const auto roof_levels = parse_levels(tag(tags, "roof:levels"));
+  if (!height_tag.empty() && !height) ++report.height_tags_unparsed;
+  if (height) {
+    b.height_m = *height;
+    b.source = HeightSource::tag_height;
+  } else if (levels && *levels > 0.0) {
+    const double roof = (options.count_roof_levels && roof_levels) ? *roof_levels : 0.0;
+    b.height_m = (*levels + roof) * options.storey_height_m;
+    b.source = HeightSource::building_levels;
+  } else {
+    if (!levels_tag.empty()) ++report.height_tags_unparsed;
+    b.height_m = options.default_building_height_m;
+    b.source = HeightSource::city_default;
+  }
+}
+
+/// Second-pass handler: nodes (bounds), ways (roads, building bookkeeping), relations (building
+/// bookkeeping). Areas are handled by AreaCollector.
+class Collector : public osmium::handler::Handler {
+ public:
+  Collector(const OsmImportOptions& options, ImportReport& report) : options_(options), report_(report) {}
+
+  void node(const osmium::Node& n) {
+    if (n.location().valid()) bounds_.add(n.location());
+  }
+
+  void way(const osmium::Way& w) {
+    const auto& tags = w.tags();
+    if (options_.import_buildings && is_building(tags)) {
+      ++report_.buildings_read;
+      building_way(w);
+    }
+    if (!options_.import_roads) return;
+    const char* hw = tags.get_value_by_key("highway");
+    if (hw == nullptr) return;
+    ++report_.highway_ways_read;
+    const std::string highway{hw};
+    const std::string_view base = base_class(highway);
+    const ClassDefaults* defaults = class_defaults(base);
+    if (defaults == nullptr) {
+      ++report_.ways_not_drivable;
+      return;
+    }
+    if (tag(tags, "area") == "yes") {
+      ++report_.ways_area;
+      return;
+    }
+    const std::string access = tag(tags, "access");
+    if (!options_.include_private_access && (access == "no" || access == "private")) {
+      ++report_.ways_no_access;
+      return;
+    }
+    PendingWay p;
+    p.id = w.id();
+    p.highway = highway;
+    p.name = tag(tags, "name");
+    bool missing = false;
+    for (const auto& nr : w.nodes()) {
+      if (!p.node_ids.empty() && p.node_ids.back() == nr.ref()) continue;  // repeated node
+      p.node_ids.push_back(nr.ref());
+      p.locations.push_back(nr.location());
+      if (!nr.location().valid()) missing = true;
+    }
+    if (missing) ++report_.ways_missing_nodes;
+
+    const std::string oneway = tag(tags, "oneway");
+    const std::string junction = tag(tags, "junction");
+    if (oneway == "yes" || oneway == "1" || oneway == "true") {
+      p.oneway = true;
+    } else if (oneway == "-1" || oneway == "reverse") {
+      p.oneway = true;
+      p.reversed = true;
+    } else if (oneway == "no" || oneway == "false" || oneway == "0") {
+      p.oneway = false;
+    } else {
+      // Implied oneway: roundabouts and motorways (and their links).
+      p.oneway = junction == "roundabout" || junction == "circular" || base == "motorway";
+    }
+
+    const auto lanes_tag = parse_count(tag(tags, "lanes"));
+    const auto width_tag = parse_metres(tag(tags, "width"));
+    const bool is_link = base.size() != highway.size();
+    p.lanes = lanes_tag ? *lanes_tag : (is_link ? 1 : defaults->lanes);
+    if (width_tag) {
+      p.width_m = *width_tag;
+    } else if (lanes_tag) {
+      p.width_m = *lanes_tag * options_.lane_width_m;
+    } else {
+      p.width_m = is_link ? kLinkWidthM : defaults->width_m;
+    }
+    ways_.push_back(std::move(p));
+  }
+
+  void relation(const osmium::Relation& r) {
+    if (!options_.import_buildings) return;
+    if (tag(r.tags(), "type") == "multipolygon" && is_building(r.tags())) {
+      ++report_.buildings_read;
+      ++relations_;
+    }
+  }
+
+  const Bounds& bounds() const { return bounds_; }
+  std::vector<PendingWay>& ways() { return ways_; }
+  std::vector<PendingBuilding>& buildings() { return buildings_; }
+  std::int64_t relations() const { return relations_; }
+
+ private:
+  // Closed building ways are read directly (not through the area assembler, which rejects
+  // self-intersecting rings) so that GEOS can repair them.
+  void building_way(const osmium::Way& w) {
+    if (!w.ends_have_same_id() || w.nodes().size() < 4) {
+      ++report_.dropped_not_closed;
+      return;
+    }
+    std::vector<LonLat> ring;
+    for (const auto& nr : w.nodes()) {
+      if (!nr.location().valid()) {
+        ++report_.dropped_missing_nodes;
+        return;
+      }
+      ring.push_back({nr.location().lon(), nr.location().lat()});
+    }
+    PendingBuilding b;
+    b.id = w.id();
+    b.outers.push_back(std::move(ring));
+    set_height(w.tags(), options_, report_, b);
+    buildings_.push_back(std::move(b));
+  }
+
+ private:
+  const OsmImportOptions& options_;
+  ImportReport& report_;
+  Bounds bounds_;
+  std::vector<PendingWay> ways_;
+  std::vector<PendingBuilding> buildings_;
+  std::int64_t relations_ = 0;  // building multipolygon relations read
+};
+
+class AreaCollector : public osmium::handler::Handler {
+ public:
+  AreaCollector(const OsmImportOptions& options, ImportReport& report) : options_(options), report_(report) {}
+
+  void area(const osmium::Area& a) {
+    if (a.from_way() || !is_building(a.tags())) return;  // closed ways: see Collector
+    PendingBuilding b;
+    b.id = a.orig_id();
+    for (const auto& outer : a.outer_rings()) {
+      std::vector<LonLat> ring;
+      bool valid = true;
+      for (const auto& nr : outer) {
+        if (!nr.location().valid()) {
+          valid = false;
+          break;
+        }
+        ring.push_back({nr.location().lon(), nr.location().lat()});
+      }
+      if (valid) b.outers.push_back(std::move(ring));
+      for (const auto& inner : a.inner_rings(outer)) {
+        (void)inner;
+        ++report_.inner_rings_ignored;
+      }
+    }
+    if (b.outers.empty()) return;  // counted as assembly failure at the end
+    ++assembled_;
+
+    set_height(a.tags(), options_, report_, b);
+    buildings_.push_back(std::move(b));
+  }
+
+  std::vector<PendingBuilding>& buildings() { return buildings_; }
+  std::int64_t assembled() const { return assembled_; }
+
+ private:
+  const OsmImportOptions& options_;
+  ImportReport& report_;
+  std::vector<PendingBuilding> buildings_;
+  std::int64_t assembled_ = 0;
+};
+
+class EnuConverter {
+ public:
+  explicit EnuConverter(const gnss::Geodetic& origin)
+      : origin_(origin), origin_ecef_(gnss::geodetic_to_ecef(origin)) {}
+  Eigen::Vector2d operator()(double lon_deg, double lat_deg) const {
+    const gnss::Geodetic g{lat_deg * kDegToRad, lon_deg * kDegToRad, origin_.height_m};
+    const Eigen::Vector3d enu = gnss::ecef_to_enu(gnss::geodetic_to_ecef(g), origin_ecef_);
+    return {enu.x(), enu.y()};
+  }
+
+ private:
+  gnss::Geodetic origin_;
+  gnss::Ecef origin_ecef_;
+};
+
+void build_roads(std::vector<PendingWay>& ways, const EnuConverter& to_enu, CityMap& map,
+                 ImportReport& report) {
+  std::unordered_map<std::int64_t, std::uint32_t> node_index;
+  std::vector<std::int64_t> first_way;  // per road node: first way using it
+  std::vector<bool> shared;
+  auto index_of = [&](std::int64_t osm_id, const osmium::Location& loc, std::int64_t way_id) {
+    auto [it, inserted] = node_index.try_emplace(osm_id, static_cast<std::uint32_t>(map.nodes.size()));
+    if (inserted) {
+      map.nodes.push_back({osm_id, to_enu(loc.lon(), loc.lat())});
+      first_way.push_back(way_id);
+      shared.push_back(false);
+    } else if (first_way[it->second] != way_id) {
+      shared[it->second] = true;
+    }
+    return it->second;
+  };
+  for (const auto& w : ways) {
+    int made = 0;
+    for (std::size_t k = 0; k + 1 < w.node_ids.size(); ++k) {
+      if (!w.locations[k].valid() || !w.locations[k + 1].valid()) {
+        ++report.segments_skipped_missing_nodes;
+        continue;
+      }
+      RoadSegment s;
+      s.index_in_way = static_cast<int>(k);
+      s.id = std::to_string(w.id) + ":" + std::to_string(k);
+      s.way_id = w.id;
+      const std::uint32_t a = index_of(w.node_ids[k], w.locations[k], w.id);
+      const std::uint32_t b = index_of(w.node_ids[k + 1], w.locations[k + 1], w.id);
+      s.from_node = w.reversed ? b : a;
+      s.to_node = w.reversed ? a : b;
+      s.length_m = (map.nodes[b].en_m - map.nodes[a].en_m).norm();
+      s.width_m = w.width_m;
+      s.lanes = w.lanes;
+      s.oneway = w.oneway;
+      s.highway = w.highway;
+      s.name = w.name;
+      map.segments.push_back(std::move(s));
+      ++made;
+    }
+    if (made > 0) {
+      ++report.ways_kept;
+    } else {
+      ++report.ways_without_segment;
+    }
+  }
+  report.segments = static_cast<std::int64_t>(map.segments.size());
+  report.road_nodes = static_cast<std::int64_t>(map.nodes.size());
+  report.junctions = std::count(shared.begin(), shared.end(), true);
+}
+
+void build_buildings(const std::vector<PendingBuilding>& pending, const EnuConverter& to_enu,
+                     const OsmImportOptions& options, CityMap& map, ImportReport& report) {
+  const FootprintCleaner cleaner(options.min_footprint_area_m2);
+  for (const auto& p : pending) {
+    bool any = false, repaired = false, degenerate = false;
+    for (const auto& outer : p.outers) {
+      std::vector<Eigen::Vector2d> ring;
+      ring.reserve(outer.size());
+      for (const auto& ll : outer) ring.push_back(to_enu(ll.lon_deg, ll.lat_deg));
+      auto cleaned = cleaner.clean(ring);
+      if (cleaned.status == FootprintStatus::repaired) repaired = true;
+      if (cleaned.status == FootprintStatus::degenerate) degenerate = true;
+      for (auto& poly : cleaned.polygons) {
+        Building b;
+        b.id = p.id;
+        b.footprint_en_m = std::move(poly);
+        b.height_m = p.height_m;
+        b.height_source = p.source;
+        map.buildings.push_back(std::move(b));
+        any = true;
+      }
+    }
+    if (any) {
+      ++report.buildings_kept;
+      if (repaired) ++report.buildings_repaired;
+      switch (p.source) {
+        case HeightSource::tag_height:
+          ++report.height_from_tag;
+          break;
+        case HeightSource::building_levels:
+          ++report.height_from_levels;
+          break;
+        default:
+          ++report.height_from_default;
+          break;
+      }
+    } else if (degenerate) {
+      ++report.dropped_degenerate;
+    } else {
+      ++report.dropped_invalid;
+    }
+  }
+  report.footprints = static_cast<std::int64_t>(map.buildings.size());
+}
+
+}  // namespace
+
+std::string ImportReport::to_string() const {
+  std::ostringstream o;
+  o << "highway ways read " << highway_ways_read << ", kept " << ways_kept << " (not drivable "
+    << ways_not_drivable << ", area " << ways_area << ", no access " << ways_no_access
+    << ", with missing nodes " << ways_missing_nodes << ", without segment " << ways_without_segment
+    << "); segments " << segments << " (skipped for missing nodes " << segments_skipped_missing_nodes
+    << "), road nodes " << road_nodes << ", junctions " << junctions << "; buildings read " << buildings_read
+    << ", kept " << buildings_kept << " (" << footprints << " footprints), repaired " << buildings_repaired
+    << ", dropped: not closed " << dropped_not_closed << ", missing nodes " << dropped_missing_nodes
+    << ", missing members " << dropped_missing_members << ", assembly failed " << dropped_assembly_failed
+    << ", degenerate " << dropped_degenerate << ", invalid " << dropped_invalid << "; inner rings ignored "
+    << inner_rings_ignored << "; heights from tag " << height_from_tag << ", levels " << height_from_levels
+    << ", default " << height_from_default << ", unparsed tags " << height_tags_unparsed;
+  return o.str();
+}
+
+CityMap load_osm(const std::string& path, const OsmImportOptions& options, ImportReport* report_out) {
+  const std::string where = "OSM import of '" + path + "': ";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error(where + "not a readable file");
+  if (std::filesystem::file_size(path, ec) == 0) throw std::runtime_error(where + "empty file");
+
+  ImportReport report;
+  Collector collector(options, report);
+  AreaCollector areas(options, report);
+  try {
+    const osmium::io::File file{path};
+    osmium::area::Assembler::config_type assembler_config;
+    assembler_config.create_empty_areas = false;
+    osmium::TagsFilter filter{false};
+    filter.add_rule(false, osmium::TagMatcher{"building", "no"});
+    filter.add_rule(true, osmium::TagMatcher{"building"});
+    osmium::area::MultipolygonManager<osmium::area::Assembler> mp_manager{assembler_config, filter};
+    if (options.import_buildings) osmium::relations::read_relations(file, mp_manager);
+
+    using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+    Index index;
+    osmium::handler::NodeLocationsForWays<Index> locations{index};
+    locations.ignore_errors();  // missing nodes leave invalid locations, handled per object
+
+    osmium::io::Reader reader{file, osmium::osm_entity_bits::nwr};
+    if (options.import_buildings) {
+      osmium::apply(
+          reader, locations, collector,
+          mp_manager.handler([&areas](osmium::memory::Buffer&& buffer) { osmium::apply(buffer, areas); }));
+    } else {
+      osmium::apply(reader, locations, collector);
+    }
+    reader.close();
+    mp_manager.for_each_incomplete_relation([&](const osmium::relations::RelationHandle& handle) {
+      if (is_building(handle->tags())) ++report.dropped_missing_members;
+    });
+  } catch (const std::exception& e) {
+    throw std::runtime_error(where + e.what());
+  }
+
+  if (options.import_buildings) {
+    report.dropped_assembly_failed =
+        std::max<std::int64_t>(0, collector.relations() - areas.assembled() - report.dropped_missing_members);
+  }
+  auto& pending = collector.buildings();
+  for (auto& b : areas.buildings()) pending.push_back(std::move(b));
+
+  CityMap map;
+  if (options.origin) {
+    map.origin = *options.origin;
+  } else {
+    const Bounds& b = collector.bounds();
+    if (b.empty()) throw std::runtime_error(where + "no node with a location; cannot choose an origin");
+    map.origin = gnss::Geodetic{0.5 * (b.min_lat + b.max_lat) * kDegToRad,
+                                0.5 * (b.min_lon + b.max_lon) * kDegToRad, options.default_origin_height_m};
+  }
+  const EnuConverter to_enu(map.origin);
+  build_roads(collector.ways(), to_enu, map, report);
+  build_buildings(pending, to_enu, options, map, report);
+  build_segments_at_node(map);
+  if (report_out != nullptr) *report_out = report;
+  return map;
+}
+
+}  // namespace urbantoll::map
