@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "tolling/map/city_map.hpp"
 
@@ -14,8 +15,8 @@ namespace urbantoll::sim {
 
 /// One valid reflected path from the satellite (a plane wave) to the receiver.
 struct ReflectedPath {
-  int reflections = 0;                  // 1..3
-  double extra_m = 0.0;                 // path length minus the direct path length (> 0)
+  int reflections = 0;                             // 1..3
+  double extra_m = 0.0;                            // path length minus the direct path length (> 0)
   std::array<std::int32_t, 3> facade{-1, -1, -1};  // facade indices hit, receiver side first
 };
 
@@ -31,6 +32,19 @@ struct RayTracerOptions {
   int max_bounces = 3;
   double max_reflection_distance_m = 200.0;  // facades farther than this from the receiver are ignored
   double grid_cell_m = 20.0;                 // acceleration grid cell size
+  // Facades whose normals are parallel within this angle share one mirror orientation in the
+  // reflection search (the default only absorbs rounding; see docs/sim-raytrace.md).
+  double orientation_tolerance_rad = 1e-9;
+};
+
+/// Geometry of one facade (a footprint edge extruded from up = 0 to height_m); facades are
+/// numbered in building order, then footprint edge order (edge i joins vertex i to i + 1).
+struct FacadeInfo {
+  Eigen::Vector2d a_en_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d b_en_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d normal_en = Eigen::Vector2d::Zero();  // unit, out of the building
+  double height_m = 0.0;
+  std::int32_t building = -1;  // index into the buildings the tracer was built from
 };
 
 /// Built once per scene from the buildings; tracing is const and thread-safe.
@@ -52,6 +66,9 @@ class RayTracer {
   bool inside_building(const Eigen::Vector2d& en_m) const;
 
   std::size_t facade_count() const;
+
+  /// The facade that ReflectedPath::facade indices refer to (throws std::out_of_range).
+  FacadeInfo facade(std::size_t index) const;
 
  private:
   struct Impl;

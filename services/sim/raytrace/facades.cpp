@@ -1,0 +1,103 @@
+#include "sim/raytrace/facades.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+namespace urbantoll::sim::raytrace {
+
+namespace {
+
+double signed_area(const std::vector<Eigen::Vector2d>& poly) {
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& p = poly[i];
+    const Eigen::Vector2d& q = poly[(i + 1) % poly.size()];
+    twice_area += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * twice_area;
+}
+
+// Orientation of a normal's line, folded into [0, pi).
+double line_angle_rad(const Eigen::Vector2d& n) {
+  double angle = std::atan2(n.y(), n.x());
+  if (angle < 0.0) angle += std::numbers::pi;
+  if (angle >= std::numbers::pi) angle -= std::numbers::pi;
+  return angle;
+}
+
+}  // namespace
+
+std::vector<Facade> extract_facades(const std::vector<map::Building>& buildings) {
+  constexpr double kMinEdgeM = 1e-3;
+  std::vector<Facade> facades;
+  for (std::size_t bi = 0; bi < buildings.size(); ++bi) {
+    const auto& poly = buildings[bi].footprint_en_m;
+    if (poly.size() < 3 || !(buildings[bi].height_m > 0.0)) continue;
+    // Outward normal of edge e for a counter-clockwise polygon is e rotated by -90 degrees.
+    const double orientation = signed_area(poly) >= 0.0 ? 1.0 : -1.0;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Eigen::Vector2d& a = poly[i];
+      const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
+      const Eigen::Vector2d e = b - a;
+      const double length_m = e.norm();
+      if (length_m < kMinEdgeM) continue;
+      Facade f;
+      f.a = a;
+      f.b = b;
+      f.normal = orientation * Eigen::Vector2d(e.y(), -e.x()) / length_m;
+      f.height_m = buildings[bi].height_m;
+      f.building = static_cast<std::int32_t>(bi);
+      facades.push_back(f);
+    }
+  }
+  return facades;
+}
+
+OrientationClasses classify_orientations(std::vector<Facade>& facades, double tolerance_rad) {
+  OrientationClasses classes;
+  if (facades.empty()) return classes;
+  std::vector<double> angle(facades.size());
+  for (std::size_t i = 0; i < facades.size(); ++i) angle[i] = line_angle_rad(facades[i].normal);
+  std::vector<std::size_t> order(facades.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return angle[l] < angle[r]; });
+
+  // Consecutive angles closer than the tolerance join the running class; the last class joins
+  // the first when they meet across the pi wrap-around.
+  std::vector<std::int32_t> cls(facades.size(), -1);
+  double class_start = angle[order[0]];
+  std::int32_t current = 0;
+  classes.normal.emplace_back(std::cos(class_start), std::sin(class_start));
+  double previous = class_start;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const double a = angle[order[k]];
+    if (a - previous > tolerance_rad) {
+      ++current;
+      class_start = a;
+      classes.normal.emplace_back(std::cos(a), std::sin(a));
+    }
+    cls[order[k]] = current;
+    previous = a;
+  }
+  if (current > 0 && angle[order[0]] + std::numbers::pi - previous <= tolerance_rad) {
+    for (auto& c : cls)
+      if (c == current) c = 0;
+    classes.normal.pop_back();
+  }
+  for (std::size_t i = 0; i < facades.size(); ++i) {
+    facades[i].orientation = cls[i];
+    const Eigen::Vector2d& n = classes.normal[static_cast<std::size_t>(cls[i])];
+    facades[i].sign = facades[i].normal.dot(n) >= 0.0 ? 1.0 : -1.0;
+  }
+  return classes;
+}
+
+double distance_to_segment(const Facade& f, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d e = f.b - f.a;
+  const double t = std::clamp((p - f.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+  return (f.a + t * e - p).norm();
+}
+
+}  // namespace urbantoll::sim::raytrace
