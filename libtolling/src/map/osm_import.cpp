@@ -29,6 +29,7 @@
 #include <unordered_map>
 
 #include "tolling/map/footprint.hpp"
+#include "tolling/map/local_frame.hpp"
 #include "tolling/map/tag_values.hpp"
 #include "tolling/map/topology.hpp"
 
@@ -304,17 +305,13 @@ class AreaCollector : public osmium::handler::Handler {
 
 class EnuConverter {
  public:
-  explicit EnuConverter(const gnss::Geodetic& origin)
-      : origin_(origin), origin_ecef_(gnss::geodetic_to_ecef(origin)) {}
+  explicit EnuConverter(const gnss::Geodetic& origin) : frame_(origin) {}
   Eigen::Vector2d operator()(double lon_deg, double lat_deg) const {
-    const gnss::Geodetic g{lat_deg * kDegToRad, lon_deg * kDegToRad, origin_.height_m};
-    const Eigen::Vector3d enu = gnss::ecef_to_enu(gnss::geodetic_to_ecef(g), origin_ecef_);
-    return {enu.x(), enu.y()};
+    return frame_.to_en(lat_deg * kDegToRad, lon_deg * kDegToRad);
   }
 
  private:
-  gnss::Geodetic origin_;
-  gnss::Ecef origin_ecef_;
+  LocalFrame frame_;
 };
 
 void build_roads(std::vector<PendingWay>& ways, const EnuConverter& to_enu, CityMap& map,
