@@ -90,17 +90,18 @@
       </qos>
     </data_reader>
 
-    <!-- Fixes (keyed by vehicle): reliable, volatile, a short per-vehicle history. -->
+    <!-- Fixes (keyed by vehicle): reliable, volatile; up to 1000 unacknowledged fixes per vehicle
+         (keep-last 100 lost fixes to a replay reading at full speed; acknowledged fixes are freed). -->
     <data_writer profile_name="urbantoll_fix_writer">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>100</depth>
+          <depth>1000</depth>
         </historyQos>
         <resourceLimitsQos>
           <max_samples>-1</max_samples>
           <max_instances>200000</max_instances>
-          <max_samples_per_instance>100</max_samples_per_instance>
+          <max_samples_per_instance>1000</max_samples_per_instance>
           <allocated_samples>1000</allocated_samples>
         </resourceLimitsQos>
       </topic>

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
@@ -22,18 +23,26 @@ FixCollector::FixCollector(bool keep, std::string only_vehicle)
     : keep_(keep), only_vehicle_(std::move(only_vehicle)) {}
 
 void FixCollector::on_data_available(fdds::DataReader* reader) {
-  dds::PositionFix fix;
-  fdds::SampleInfo info;
-  while (reader->take_next_sample(&fix, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
+  // Batches with loans, one lock and one wake-up per batch: taking one sample at a time (each
+  // take walks the reader's instances) fell behind the server at full replay speed.
+  fdds::LoanableSequence<dds::PositionFix> data;
+  fdds::SampleInfoSeq infos;
+  while (reader->take(data, infos, 256) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     const double now = wall_time_s();
-    std::string id = fix.vehicle_id().to_string();
-    std::lock_guard lock(mutex_);
-    ++received_;
-    if (fix.epoch_sent_time_s() > 0.0 && std::isfinite(fix.epoch_sent_time_s()))
-      latencies_ms_.push_back((now - fix.epoch_sent_time_s()) * 1e3);
-    if (keep_ && (only_vehicle_.empty() || id == only_vehicle_)) kept_.push_back(fix);
-    ++per_vehicle_[std::move(id)];
+    {
+      std::lock_guard lock(mutex_);
+      for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+        if (!infos[i].valid_data) continue;
+        const dds::PositionFix& fix = data[i];
+        ++received_;
+        if (fix.epoch_sent_time_s() > 0.0 && std::isfinite(fix.epoch_sent_time_s()))
+          latencies_ms_.push_back((now - fix.epoch_sent_time_s()) * 1e3);
+        std::string id = fix.vehicle_id().to_string();
+        if (keep_ && (only_vehicle_.empty() || id == only_vehicle_)) kept_.push_back(fix);
+        ++per_vehicle_[std::move(id)];
+      }
+    }
+    reader->return_loan(data, infos);
     changed_.notify_all();
   }
 }

@@ -48,13 +48,15 @@ fdds::DataWriterQos fix_writer_qos() {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  // 100 fixes per vehicle: ten seconds of a 10 Hz receiver stay resendable (keep-last 10 lost
-  // fixes of one vehicle once when the replay read them at full speed).
+  // 1000 unacknowledged fixes per vehicle (100 s of a 10 Hz receiver) stay resendable: keep-last
+  // 100 overwrote fixes a replay at full speed had not acknowledged yet (93-1979 lost per run).
+  // A volatile writer frees a fix once every reader acknowledged it, so the depth costs memory
+  // only while a reader lags; write() never blocks a worker.
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 100;
+  q.history().depth = 1000;
   q.resource_limits().max_samples = fdds::LENGTH_UNLIMITED;
   q.resource_limits().max_instances = 200000;
-  q.resource_limits().max_samples_per_instance = 100;
+  q.resource_limits().max_samples_per_instance = 1000;
   q.resource_limits().allocated_samples = 1000;
   return q;
 }
