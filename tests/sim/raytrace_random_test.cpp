@@ -1,0 +1,280 @@
+// Random scenes: every path the tracer reports is re-derived by an independent image-method
+// construction and brute-force occlusion over all building edges, and no valid path is missing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "raytrace_test_scenes.hpp"
+#include "sim/raytrace/ray_tracer.hpp"
+
+namespace urbantoll::sim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kEps = 1e-6;  // closer calls than this make a case ambiguous (skipped)
+constexpr double kRangeM = 200.0;
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Three-valued check: a condition "x > 0" passes, fails, or is too close to call.
+struct Verdict {
+  bool failed = false, ambiguous = false;
+  void need_positive(double x) {
+    if (x < -kEps)
+      failed = true;
+    else if (x <= kEps)
+      ambiguous = true;
+  }
+};
+
+// One wall taken straight from a footprint (not from the tracer).
+struct Wall {
+  Eigen::Vector2d a, b, n;
+  double h;
+};
+
+std::vector<Wall> walls_of(const std::vector<map::Building>& buildings) {
+  std::vector<Wall> walls;
+  for (const auto& bld : buildings) {
+    const auto& p = bld.footprint_en_m;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Eigen::Vector2d a = p[i], b = p[(i + 1) % p.size()];
+      const Eigen::Vector2d e = (b - a).normalized();
+      walls.push_back({a, b, Eigen::Vector2d(e.y(), -e.x()), bld.height_m});  // CCW: outward is right
+    }
+  }
+  return walls;
+}
+
+// Is the ascending segment from p (at up z) along unit d, horizontal length len (may be inf), free?
+void check_free(const std::vector<Wall>& walls, const Eigen::Vector2d& p, double z, const Eigen::Vector2d& d,
+                double tan_el, double len, Verdict& v) {
+  for (const Wall& w : walls) {
+    const Eigen::Vector2d e = w.b - w.a;
+    const double den = cross(d, e);
+    if (std::abs(den) < 1e-12) continue;
+    const double s = cross(w.a - p, e) / den, t = cross(w.a - p, d) / den;
+    const double len_e = e.norm();
+    // A crossing inside the leg, inside the wall, below its top blocks. Each strict inequality is
+    // scored; the crossing is decisive only if all three are clear.
+    Verdict cross_v;
+    cross_v.need_positive(s - 10.0 * kEps);
+    if (std::isfinite(len)) cross_v.need_positive(len - s - 10.0 * kEps);
+    cross_v.need_positive(t * len_e);
+    cross_v.need_positive((1.0 - t) * len_e);
+    cross_v.need_positive(w.h - (z + s * tan_el));
+    if (cross_v.failed) continue;  // clearly not a blocking crossing
+    if (cross_v.ambiguous)
+      v.ambiguous = true;
+    else
+      v.failed = true;  // blocked
+  }
+}
+
+struct BrutePath {
+  std::vector<int> seq;
+  double extra = 0.0;
+};
+
+// Validates a facade sequence (receiver side first) for a plane wave along to_sat; returns the
+// 3D path length difference against the direct path via a far wavefront.
+Verdict validate(const std::vector<Wall>& walls, const std::vector<int>& seq, const Eigen::Vector3d& rx,
+                 const Eigen::Vector3d& to_sat, double& extra) {
+  Verdict v;
+  const Eigen::Vector2d u = to_sat.head<2>().normalized();
+  const double tan_el = to_sat.z() / to_sat.head<2>().norm();
+  const std::size_t k = seq.size();
+  // Images of the receiver: I0 = rx, I(j+1) = mirror of Ij in the line of wall j.
+  std::vector<Eigen::Vector2d> img{rx.head<2>()};
+  for (int f : seq) {
+    const Wall& w = walls[static_cast<std::size_t>(f)];
+    const Eigen::Vector2d& q = img.back();
+    img.push_back(q - 2.0 * (q - w.a).dot(w.n) * w.n);
+  }
+  // Reflection points from the sky side: the last lies on the line from the last image along u,
+  // each earlier one on the line from the later point to the previous image.
+  std::vector<Eigen::Vector2d> pt(k);
+  Eigen::Vector2d from = img[k], dir = u;
+  for (std::size_t j = k; j-- > 0;) {
+    const Wall& w = walls[static_cast<std::size_t>(seq[j])];
+    const Eigen::Vector2d e = w.b - w.a;
+    const double den = cross(dir, e);
+    if (std::abs(den) < 1e-12) {
+      v.failed = true;
+      return v;
+    }
+    const double s = cross(w.a - from, e) / den, t = cross(w.a - from, dir) / den;
+    if (j == k - 1) v.need_positive(s);  // the wall lies between the last image and the sky
+    v.need_positive(t * e.norm());
+    v.need_positive((1.0 - t) * e.norm());
+    pt[j] = from + s * dir;
+    from = pt[j];
+    dir = (img[j] - pt[j]).normalized();
+  }
+  // Walk the polyline from the receiver: facing, heights, range, free legs.
+  Eigen::Vector2d p = rx.head<2>();
+  double travelled = 0.0;
+  std::vector<Eigen::Vector3d> poly{rx};
+  for (std::size_t j = 0; j < k; ++j) {
+    const Wall& w = walls[static_cast<std::size_t>(seq[j])];
+    const Eigen::Vector2d leg = pt[j] - p;
+    const double len = leg.norm();
+    v.need_positive(len);
+    if (v.failed) return v;
+    const Eigen::Vector2d d = leg / len;
+    v.need_positive(-d.dot(w.n));  // arrives on the front
+    check_free(walls, p, rx.z() + travelled * tan_el, d, tan_el, len, v);
+    travelled += len;
+    const double z = rx.z() + travelled * tan_el;
+    v.need_positive(w.h - z);
+    v.need_positive(kRangeM - (pt[j] - rx.head<2>()).norm());
+    poly.emplace_back(pt[j].x(), pt[j].y(), z);
+    p = pt[j];
+  }
+  v.need_positive(u.dot(walls[static_cast<std::size_t>(seq[k - 1])].n));  // leaves the front
+  // Specular law at every reflection point: the leaving leg mirrors the arriving one.
+  for (std::size_t j = 0; j < k; ++j) {
+    const Eigen::Vector2d n = walls[static_cast<std::size_t>(seq[j])].n;
+    const Eigen::Vector2d in = (pt[j] - (j == 0 ? Eigen::Vector2d(rx.head<2>()) : pt[j - 1])).normalized();
+    const Eigen::Vector2d out = j + 1 < k ? Eigen::Vector2d((pt[j + 1] - pt[j]).normalized()) : u;
+    v.need_positive(1e-3 - (in - 2.0 * in.dot(n) * n - out).norm());
+  }
+  check_free(walls, p, rx.z() + travelled * tan_el, u, tan_el, std::numeric_limits<double>::infinity(), v);
+  // Path length: the polyline plus the leg from the wavefront plane through the origin's far side.
+  double legs = 0.0;
+  for (std::size_t j = 1; j < poly.size(); ++j) legs += (poly[j] - poly[j - 1]).norm();
+  // The consistency of the polyline: each leg must rise at tan_el (the image construction).
+  extra = legs - (poly.back() - rx).dot(to_sat);
+  return v;
+}
+
+std::vector<map::Building> random_scene(std::mt19937& rng) {
+  std::uniform_real_distribution<double> pos(-55.0, 55.0), half(4.0, 14.0), ang(0.0, std::numbers::pi),
+      height(5.0, 40.0), coin(0.0, 1.0);
+  std::vector<map::Building> out;
+  std::vector<std::pair<Eigen::Vector2d, double>> discs;
+  while (out.size() < 12) {
+    const Eigen::Vector2d c(pos(rng), pos(rng));
+    const double hw = half(rng), hd = half(rng);
+    const double r = std::hypot(hw, hd);
+    bool clear = true;
+    for (const auto& [c2, r2] : discs) clear = clear && (c - c2).norm() > r + r2 + 0.5;
+    if (!clear) continue;
+    discs.emplace_back(c, r);
+    // Half axis-aligned (parallel families, as in real blocks), half at random angles.
+    const double a = coin(rng) < 0.5 ? 0.0 : ang(rng);
+    out.push_back(
+        raytrace_test::rotated_box(c, hw, hd, a, height(rng), static_cast<std::int64_t>(out.size())));
+  }
+  return out;
+}
+
+TEST(RayTracerRandom, EveryReportedPathIsValidAndNoneIsMissing) {
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> pos(-60.0, 60.0), az(0.0, 2.0 * std::numbers::pi), el(3.0, 80.0);
+  int cases = 0, ambiguous = 0, reported = 0, by_order[4] = {0, 0, 0, 0};
+  for (int scene = 0; scene < 8; ++scene) {
+    const std::vector<map::Building> buildings = random_scene(rng);
+    const RayTracer tracer(buildings);
+    const std::vector<Wall> walls = walls_of(buildings);
+    // The tracer's facade numbering must be the footprint edges in order.
+    ASSERT_EQ(tracer.facade_count(), walls.size());
+    for (std::size_t i = 0; i < walls.size(); ++i) {
+      ASSERT_LT((tracer.facade(i).a_en_m - walls[i].a).norm(), 1e-12);
+      ASSERT_LT((tracer.facade(i).normal_en - walls[i].n).norm(), 1e-9);
+    }
+    const int nf = static_cast<int>(walls.size());
+    for (int rxi = 0; rxi < 8; ++rxi) {
+      Eigen::Vector3d rx;
+      do {
+        rx = Eigen::Vector3d(pos(rng), pos(rng), 1.5);
+      } while (tracer.inside_building(rx.head<2>()));
+      for (int si = 0; si < 10; ++si) {
+        const Eigen::Vector3d to_sat = raytrace_test::sat_dir(az(rng), el(rng) * kDeg);
+        const TraceResult r = tracer.trace(rx, to_sat);
+        // Brute force: LOS, then every sequence of 1..3 facades.
+        Verdict los;
+        check_free(walls, rx.head<2>(), rx.z(), to_sat.head<2>().normalized(),
+                   to_sat.z() / to_sat.head<2>().norm(), std::numeric_limits<double>::infinity(), los);
+        bool amb = los.ambiguous;
+        std::vector<BrutePath> valid;
+        std::vector<int> seq;
+        for (int a = 0; a < nf; ++a)
+          for (int b = -1; b < nf; ++b)
+            for (int c = -1; c < nf; ++c) {
+              if (b < 0 && c >= 0) continue;
+              seq = {a};
+              if (b >= 0) seq.push_back(b);
+              if (c >= 0) seq.push_back(c);
+              if (b == a || (c >= 0 && c == b)) continue;
+              // Necessary conditions first (the full check would reject these too): the
+              // receiver is in front of its facade, the satellite lights the last one.
+              if (walls[static_cast<std::size_t>(a)].n.dot(rx.head<2>() -
+                                                           walls[static_cast<std::size_t>(a)].a) <= 0.0 ||
+                  walls[static_cast<std::size_t>(seq.back())].n.dot(to_sat.head<2>()) <= 0.0)
+                continue;
+              double extra = 0.0;
+              const Verdict v = validate(walls, seq, rx, to_sat, extra);
+              if (v.failed) continue;
+              if (v.ambiguous) {
+                amb = true;
+                continue;
+              }
+              valid.push_back({seq, extra});
+            }
+        ++cases;
+        if (amb) {
+          ++ambiguous;
+          continue;
+        }
+        EXPECT_EQ(r.los, !los.failed);
+        std::sort(valid.begin(), valid.end(),
+                  [](const BrutePath& x, const BrutePath& y) { return x.extra < y.extra; });
+        const std::size_t keep = std::min<std::size_t>(valid.size(), TraceResult::kMaxPaths);
+        if (static_cast<std::size_t>(r.n_paths) != keep) {
+          for (const auto& bp : valid) {
+            std::printf("brute:");
+            for (int f : bp.seq)
+              std::printf(" %d(n=%.9f,%.9f h=%g)", f, walls[f].n.x(), walls[f].n.y(), walls[f].h);
+            std::printf(" extra %.6f\n", bp.extra);
+          }
+          for (int k = 0; k < r.n_paths; ++k)
+            std::printf("tracer: %d %d %d extra %.6f\n", r.paths[k].facade[0], r.paths[k].facade[1],
+                        r.paths[k].facade[2], r.paths[k].extra_m);
+          std::printf("rx %.6f %.6f sat %.9f %.9f %.9f\n", rx.x(), rx.y(), to_sat.x(), to_sat.y(),
+                      to_sat.z());
+        }
+        ASSERT_EQ(static_cast<std::size_t>(r.n_paths), keep)
+            << "scene " << scene << " rx " << rxi << " sat " << si;
+        for (std::size_t k = 0; k < keep; ++k) {
+          const ReflectedPath& got = r.paths[k];
+          std::vector<int> got_seq;
+          for (int j = 0; j < got.reflections; ++j)
+            got_seq.push_back(got.facade[static_cast<std::size_t>(j)]);
+          // Each reported path validates on its own, with the same extra length.
+          double extra = 0.0;
+          const Verdict v = validate(walls, got_seq, rx, to_sat, extra);
+          EXPECT_FALSE(v.failed || v.ambiguous) << "scene " << scene << " path " << k;
+          EXPECT_NEAR(got.extra_m, extra, 1e-6);
+          EXPECT_NEAR(got.extra_m, valid[k].extra, 1e-6);
+          EXPECT_GT(got.extra_m, 0.0);
+          ++reported;
+          ++by_order[got.reflections];
+        }
+      }
+    }
+  }
+  std::printf("random: %d cases (%d ambiguous, skipped), %d paths checked (1/2/3 reflections: %d/%d/%d)\n",
+              cases, ambiguous, reported, by_order[1], by_order[2], by_order[3]);
+  EXPECT_LT(ambiguous, cases / 20);
+  EXPECT_GT(by_order[1], 50);
+  EXPECT_GT(by_order[2], 10);
+  EXPECT_GT(by_order[3], 3);
+}
+
+}  // namespace
+}  // namespace urbantoll::sim
