@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -173,19 +174,31 @@ std::vector<map::Building> random_scene(std::mt19937& rng) {
   return out;
 }
 
-TEST(RayTracerRandom, EveryReportedPathIsValidAndNoneIsMissing) {
+struct RandomStats {
+  int cases = 0, ambiguous = 0, reported = 0, missed = 0, valid = 0;
+  std::array<int, 4> by_order{0, 0, 0, 0};
+};
+
+// complete: the tracer must report exactly the brute force's shortest kMaxPaths paths;
+// otherwise only that every reported path is valid (and the misses are counted).
+RandomStats run_random(const RayTracerOptions& options, bool complete) {
+  RandomStats st;
+  int& cases = st.cases;
+  int& ambiguous = st.ambiguous;
+  int& reported = st.reported;
+  auto& by_order = st.by_order;
   std::mt19937 rng(20261214);
   std::uniform_real_distribution<double> pos(-60.0, 60.0), az(0.0, 2.0 * std::numbers::pi), el(3.0, 80.0);
-  int cases = 0, ambiguous = 0, reported = 0, by_order[4] = {0, 0, 0, 0};
   for (int scene = 0; scene < 8; ++scene) {
     const std::vector<map::Building> buildings = random_scene(rng);
-    const RayTracer tracer(buildings);
+    const RayTracer tracer(buildings, options);
     const std::vector<Wall> walls = walls_of(buildings);
     // The tracer's facade numbering must be the footprint edges in order.
-    ASSERT_EQ(tracer.facade_count(), walls.size());
+    EXPECT_EQ(tracer.facade_count(), walls.size());
+    if (tracer.facade_count() != walls.size()) return st;
     for (std::size_t i = 0; i < walls.size(); ++i) {
-      ASSERT_LT((tracer.facade(i).a_en_m - walls[i].a).norm(), 1e-12);
-      ASSERT_LT((tracer.facade(i).normal_en - walls[i].n).norm(), 1e-9);
+      EXPECT_LT((tracer.facade(i).a_en_m - walls[i].a).norm(), 1e-12);
+      EXPECT_LT((tracer.facade(i).normal_en - walls[i].n).norm(), 1e-9);
     }
     const int nf = static_cast<int>(walls.size());
     for (int rxi = 0; rxi < 8; ++rxi) {
@@ -235,7 +248,8 @@ TEST(RayTracerRandom, EveryReportedPathIsValidAndNoneIsMissing) {
         std::sort(valid.begin(), valid.end(),
                   [](const BrutePath& x, const BrutePath& y) { return x.extra < y.extra; });
         const std::size_t keep = std::min<std::size_t>(valid.size(), TraceResult::kMaxPaths);
-        if (static_cast<std::size_t>(r.n_paths) != keep) {
+        st.valid += static_cast<int>(keep);
+        if (complete && static_cast<std::size_t>(r.n_paths) != keep) {
           for (const auto& bp : valid) {
             std::printf("brute:");
             for (int f : bp.seq)
@@ -248,9 +262,13 @@ TEST(RayTracerRandom, EveryReportedPathIsValidAndNoneIsMissing) {
           std::printf("rx %.6f %.6f sat %.9f %.9f %.9f\n", rx.x(), rx.y(), to_sat.x(), to_sat.y(),
                       to_sat.z());
         }
-        ASSERT_EQ(static_cast<std::size_t>(r.n_paths), keep)
-            << "scene " << scene << " rx " << rxi << " sat " << si;
-        for (std::size_t k = 0; k < keep; ++k) {
+        if (complete) {
+          EXPECT_EQ(static_cast<std::size_t>(r.n_paths), keep)
+              << "scene " << scene << " rx " << rxi << " sat " << si;
+          if (static_cast<std::size_t>(r.n_paths) != keep) return st;
+        }
+        st.missed += static_cast<int>(keep) - std::min(r.n_paths, static_cast<int>(keep));
+        for (std::size_t k = 0; k < static_cast<std::size_t>(r.n_paths); ++k) {
           const ReflectedPath& got = r.paths[k];
           std::vector<int> got_seq;
           for (int j = 0; j < got.reflections; ++j)
@@ -260,7 +278,9 @@ TEST(RayTracerRandom, EveryReportedPathIsValidAndNoneIsMissing) {
           const Verdict v = validate(walls, got_seq, rx, to_sat, extra);
           EXPECT_FALSE(v.failed || v.ambiguous) << "scene " << scene << " path " << k;
           EXPECT_NEAR(got.extra_m, extra, 1e-6);
-          EXPECT_NEAR(got.extra_m, valid[k].extra, 1e-6);
+          if (complete) {
+            EXPECT_NEAR(got.extra_m, valid[k].extra, 1e-6);
+          }
           EXPECT_GT(got.extra_m, 0.0);
           ++reported;
           ++by_order[got.reflections];
@@ -268,12 +288,30 @@ TEST(RayTracerRandom, EveryReportedPathIsValidAndNoneIsMissing) {
       }
     }
   }
-  std::printf("random: %d cases (%d ambiguous, skipped), %d paths checked (1/2/3 reflections: %d/%d/%d)\n",
-              cases, ambiguous, reported, by_order[1], by_order[2], by_order[3]);
-  EXPECT_LT(ambiguous, cases / 20);
-  EXPECT_GT(by_order[1], 50);
-  EXPECT_GT(by_order[2], 10);
-  EXPECT_GT(by_order[3], 3);
+  return st;
+}
+
+TEST(RayTracerRandom, ExactOrientationsReportEveryValidPathAndNothingElse) {
+  RayTracerOptions options;
+  options.orientation_tolerance_rad = 1e-9;
+  const RandomStats st = run_random(options, true);
+  std::printf(
+      "random exact: %d cases (%d ambiguous, skipped), %d paths checked (1/2/3 reflections: %d/%d/%d)\n",
+      st.cases, st.ambiguous, st.reported, st.by_order[1], st.by_order[2], st.by_order[3]);
+  EXPECT_LT(st.ambiguous, st.cases / 20);
+  EXPECT_GT(st.by_order[1], 50);
+  EXPECT_GT(st.by_order[2], 10);
+  EXPECT_GT(st.by_order[3], 3);
+}
+
+TEST(RayTracerRandom, MergedOrientationsReportOnlyValidPaths) {
+  RayTracerOptions options;
+  options.orientation_tolerance_rad = 10.0 * kDeg;  // much coarser than the default
+  const RandomStats st = run_random(options, false);
+  std::printf("random merged 10 deg: %d cases, %d of %d valid paths reported\n", st.cases, st.reported,
+              st.valid);
+  EXPECT_GT(st.reported, st.valid / 2);
+  EXPECT_LE(st.reported, st.valid);
 }
 
 }  // namespace

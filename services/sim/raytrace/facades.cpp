@@ -64,32 +64,45 @@ OrientationClasses classify_orientations(std::vector<Facade>& facades, double to
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return angle[l] < angle[r]; });
 
-  // Consecutive angles closer than the tolerance join the running class; the last class joins
-  // the first when they meet across the pi wrap-around.
+  // Classes are at most tolerance_rad wide: a facade starts a new class when its angle is more
+  // than the tolerance past the class's first angle. The last class joins the first when both
+  // together, across the pi wrap-around, still fit in the tolerance.
   std::vector<std::int32_t> cls(facades.size(), -1);
-  double class_start = angle[order[0]];
-  std::int32_t current = 0;
-  classes.normal.emplace_back(std::cos(class_start), std::sin(class_start));
-  double previous = class_start;
+  std::vector<double> first_angle{angle[order[0]]};
   for (std::size_t k = 0; k < order.size(); ++k) {
     const double a = angle[order[k]];
-    if (a - previous > tolerance_rad) {
-      ++current;
-      class_start = a;
-      classes.normal.emplace_back(std::cos(a), std::sin(a));
-    }
-    cls[order[k]] = current;
-    previous = a;
+    if (a - first_angle.back() > tolerance_rad) first_angle.push_back(a);
+    cls[order[k]] = static_cast<std::int32_t>(first_angle.size() - 1);
   }
-  if (current > 0 && angle[order[0]] + std::numbers::pi - previous <= tolerance_rad) {
-    for (auto& c : cls)
-      if (c == current) c = 0;
-    classes.normal.pop_back();
+  const auto last = static_cast<std::int32_t>(first_angle.size() - 1);
+  if (last > 0) {
+    double first_class_end = angle[order[0]];
+    for (std::size_t k = 0; k < order.size() && cls[order[k]] == 0; ++k) first_class_end = angle[order[k]];
+    // The last class seen from the other side of the wrap-around starts at first_angle - pi.
+    if (first_class_end - (first_angle.back() - std::numbers::pi) <= tolerance_rad)
+      for (std::size_t i = 0; i < facades.size(); ++i)
+        if (cls[i] == last) {
+          cls[i] = 0;
+          angle[i] -= std::numbers::pi;
+        }
+  }
+  // Representative normal: the mean angle of the members.
+  const auto n_classes = static_cast<std::size_t>(*std::max_element(cls.begin(), cls.end()) + 1);
+  std::vector<double> sum(n_classes, 0.0);
+  std::vector<int> count(n_classes, 0);
+  for (std::size_t i = 0; i < facades.size(); ++i) {
+    sum[static_cast<std::size_t>(cls[i])] += angle[i];
+    ++count[static_cast<std::size_t>(cls[i])];
+  }
+  for (std::size_t c = 0; c < n_classes; ++c) {
+    const double mean = count[c] > 0 ? sum[c] / count[c] : 0.0;
+    classes.normal.emplace_back(std::cos(mean), std::sin(mean));
   }
   for (std::size_t i = 0; i < facades.size(); ++i) {
     facades[i].orientation = cls[i];
     const Eigen::Vector2d& n = classes.normal[static_cast<std::size_t>(cls[i])];
     facades[i].sign = facades[i].normal.dot(n) >= 0.0 ? 1.0 : -1.0;
+    facades[i].exact_orientation = (facades[i].normal - facades[i].sign * n).norm() < 1e-12;
   }
   return classes;
 }

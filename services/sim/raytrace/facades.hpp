@@ -18,7 +18,8 @@ struct Facade {
   double height_m = 0.0;
   std::int32_t building = -1;     // index into the building list
   std::int32_t orientation = -1;  // orientation class (see OrientationClasses)
-  double sign = 1.0;              // normal = sign * class normal
+  double sign = 1.0;              // normal ~ sign * class normal
+  bool exact_orientation = true;  // normal == sign * class normal (to 1e-12)
 };
 
 /// The distinct wall orientations of a scene: facades whose normals are parallel (either way)

@@ -33,8 +33,10 @@ struct RayTracerOptions {
   double max_reflection_distance_m = 200.0;  // facades farther than this from the receiver are ignored
   double grid_cell_m = 20.0;                 // acceleration grid cell size
   // Facades whose normals are parallel within this angle share one mirror orientation in the
-  // reflection search (the default only absorbs rounding; see docs/sim-raytrace.md).
-  double orientation_tolerance_rad = 1e-9;
+  // reflection search, whose cost grows with the cube of the orientations near the receiver.
+  // Paths are always exact (checked by the image method); merged orientations may miss some
+  // (see docs/sim-raytrace.md). 0 (or ~1e-9) makes the search complete.
+  double orientation_tolerance_rad = 0.035;  // 2 degrees
 };
 
 /// Geometry of one facade (a footprint edge extruded from up = 0 to height_m); facades are

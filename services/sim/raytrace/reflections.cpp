@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/raytrace/path_validation.hpp"
 #include "sim/raytrace/ray_march.hpp"
 
 namespace urbantoll::sim::raytrace {
@@ -51,6 +52,7 @@ void walk_path(WalkContext& ctx, int depth) {
   std::int32_t previous = -1;
   ReflectedPath path;
   path.reflections = depth;
+  bool exact = true;
   for (int lv = depth; lv >= 1; --lv) {
     const Level& want = ctx.level[static_cast<std::size_t>(lv)];
     const double from_rx_m = (ray.origin - ctx.cand.rx_en_m).norm();
@@ -63,11 +65,28 @@ void walk_path(WalkContext& ctx, int depth) {
     const Eigen::Vector2d point = ray.origin + hit.s_m * ray.dir;
     if ((point - ctx.cand.rx_en_m).norm() > range_m) return;
     travelled_m += hit.s_m;
+    exact = exact && f.exact_orientation;
     path.facade[static_cast<std::size_t>(depth - lv)] = hit.facade;
     previous = hit.facade;
     ray.origin = point;
     ray.z0_m = ctx.cand.rx_up_m + travelled_m * ctx.tan_el;
     ray.dir = lv > 1 ? ctx.level[static_cast<std::size_t>(lv - 1)].entering : ctx.u_h;
+  }
+  if (!exact) {
+    // Near-parallel facades were merged into one orientation: the walk used the class mirrors,
+    // so the sequence is only a candidate; the exact image-method path decides.
+    PathQuery q;
+    q.rx_en_m = ctx.cand.rx_en_m;
+    q.rx_up_m = ctx.cand.rx_up_m;
+    q.u_h = ctx.u_h;
+    q.tan_el = ctx.tan_el;
+    q.cos_el = ctx.cos_el;
+    q.max_reflection_distance_m = range_m;
+    if (!validate_path(scene.grid, scene.facades, q,
+                       std::span(path.facade.data(), static_cast<std::size_t>(depth)), path.extra_m))
+      return;
+    insert_path(ctx.out, path);
+    return;
   }
   // Last leg: from the sky-side reflection point towards the satellite.
   if (first_hit(scene.grid, scene.facades, ray, std::numeric_limits<double>::infinity(), previous).facade >=
