@@ -35,7 +35,26 @@ struct WalkContext {
   double tan_el;
   TraceResult& out;
   std::array<Level, 4> level{};  // 1-based
+  // First hits of the receiver's own rays: different orientation sequences often give the same
+  // direction (parallel walls: M M = I), and the first leg is the same trace.
+  static constexpr int kCacheSize = 32;
+  std::array<Eigen::Vector2d, kCacheSize> cached_dir{};
+  std::array<Hit, kCacheSize> cached_hit{};
+  int n_cached = 0;
 };
+
+Hit receiver_first_hit(WalkContext& ctx, const Ray2& ray, double s_max_m) {
+  for (int i = 0; i < ctx.n_cached; ++i)
+    if ((ctx.cached_dir[static_cast<std::size_t>(i)] - ray.dir).squaredNorm() < 1e-24)
+      return ctx.cached_hit[static_cast<std::size_t>(i)];
+  const Hit hit = first_hit(ctx.scene.grid, ctx.scene.facades, ray, s_max_m, -1);
+  if (ctx.n_cached < WalkContext::kCacheSize) {
+    ctx.cached_dir[static_cast<std::size_t>(ctx.n_cached)] = ray.dir;
+    ctx.cached_hit[static_cast<std::size_t>(ctx.n_cached)] = hit;
+    ++ctx.n_cached;
+  }
+  return hit;
+}
 
 // Traces the receiver's ray for the orientation sequence level[depth] (receiver side) ...
 // level[1] (sky side), checking that each leg first hits a facade of the expected orientation
@@ -56,7 +75,8 @@ void walk_path(WalkContext& ctx, int depth) {
   for (int lv = depth; lv >= 1; --lv) {
     const Level& want = ctx.level[static_cast<std::size_t>(lv)];
     const double from_rx_m = (ray.origin - ctx.cand.rx_en_m).norm();
-    const Hit hit = first_hit(scene.grid, scene.facades, ray, from_rx_m + range_m, previous);
+    const Hit hit = lv == depth ? receiver_first_hit(ctx, ray, range_m)
+                                : first_hit(scene.grid, scene.facades, ray, from_rx_m + range_m, previous);
     if (hit.facade < 0) return;
     const Facade& f = scene.facades[static_cast<std::size_t>(hit.facade)];
     if (f.orientation != ctx.cand.orientation[static_cast<std::size_t>(want.orientation)].id ||
