@@ -16,15 +16,15 @@ using urbantoll::sim::RayTracer;
 using urbantoll::sim::RayTracerOptions;
 using urbantoll::sim::TraceResult;
 
-constexpr int kBlocks = 32;            // 32 x 32 = 1024 buildings
-constexpr double kBlockM = 45.0;       // block pitch
+constexpr int kBlocks = 32;       // 32 x 32 = 1024 buildings
+constexpr double kBlockM = 45.0;  // block pitch
 constexpr int kSatellites = 15;
-constexpr int kEpochs = 4096;          // distinct receiver positions / skies cycled through
+constexpr int kEpochs = 4096;  // distinct receiver positions / skies cycled through
 
 struct City {
   std::vector<Building> buildings;
-  std::vector<Eigen::Vector3d> receivers;               // on the streets, 1.5 m up
-  std::vector<std::vector<Eigen::Vector3d>> skies;      // kSatellites unit vectors each
+  std::vector<Eigen::Vector3d> receivers;           // on the streets, 1.5 m up
+  std::vector<std::vector<Eigen::Vector3d>> skies;  // kSatellites unit vectors each
 };
 
 // A seeded grid of blocks: each block one building of 25-38 m sides (streets 7-20 m wide),
@@ -50,12 +50,14 @@ City make_city(double jitter_rad) {
   for (int k = 0; k < kEpochs; ++k) {
     const double along = (4.0 + 24.0 * unit(rng)) * kBlockM;
     const double across = std::floor(4.0 + 24.0 * unit(rng)) * kBlockM + 2.0 * (unit(rng) - 0.5);
-    city.receivers.push_back(k % 2 == 0 ? Eigen::Vector3d(along, across, 1.5) : Eigen::Vector3d(across, along, 1.5));
+    city.receivers.push_back(k % 2 == 0 ? Eigen::Vector3d(along, across, 1.5)
+                                        : Eigen::Vector3d(across, along, 1.5));
     std::vector<Eigen::Vector3d> sky;
     for (int s = 0; s < kSatellites; ++s) {
       const double az = 2.0 * std::numbers::pi * unit(rng);
-      const double el = std::asin(std::sin(5.0 * std::numbers::pi / 180.0) +
-                                  (1.0 - std::sin(5.0 * std::numbers::pi / 180.0)) * unit(rng));  // uniform on the sky cap
+      const double el =
+          std::asin(std::sin(5.0 * std::numbers::pi / 180.0) +
+                    (1.0 - std::sin(5.0 * std::numbers::pi / 180.0)) * unit(rng));  // uniform on the sky cap
       sky.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
     }
     city.skies.push_back(sky);
@@ -90,11 +92,24 @@ void run(benchmark::State& state, double jitter_rad) {
 }
 
 void BM_RayTraceManhattan(benchmark::State& state) { run(state, 0.0); }
+
+// The per-epoch part alone: candidate orientations within range, no satellite traced.
+void BM_RayTraceEpochGatherOnly(benchmark::State& state) {
+  static const City city = make_city(0.0);
+  const RayTracer tracer(city.buildings);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    tracer.trace_all(city.receivers[k], std::span<const Eigen::Vector3d>{}, std::span<TraceResult>{});
+    k = (k + 1) % city.receivers.size();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
 void BM_RayTraceJittered2deg(benchmark::State& state) { run(state, 1.0); }
 
 }  // namespace
 
 BENCHMARK(BM_RayTraceManhattan)->ArgName("max_bounces")->DenseRange(0, 3);
+BENCHMARK(BM_RayTraceEpochGatherOnly);
 BENCHMARK(BM_RayTraceJittered2deg)->ArgName("max_bounces")->DenseRange(0, 3);
 
 BENCHMARK_MAIN();

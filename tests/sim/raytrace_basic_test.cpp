@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <thread>
+#include <vector>
 
 #include "raytrace_test_scenes.hpp"
 #include "sim/raytrace/ray_tracer.hpp"
@@ -174,6 +176,42 @@ TEST(RayTracerWall, TraceAllMatchesTrace) {
     with_paths += one.n_paths > 0;
   }
   EXPECT_GT(with_paths, 3);
+}
+
+TEST(RayTracerWall, ConcurrentTracesAgreeWithSerial) {
+  std::vector<map::Building> city;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      city.push_back(box_building(i * 40.0, j * 40.0, i * 40.0 + 28.0, j * 40.0 + 30.0,
+                                  12.0 + 7.0 * ((i * 5 + j * 3) % 7)));
+  const RayTracer t(city);
+  std::vector<Eigen::Vector3d> sats;
+  for (int k = 0; k < 15; ++k) sats.push_back(sat_dir(k * 0.41 + 0.05, (8.0 + 5.0 * k) * kDeg));
+  std::vector<Eigen::Vector3d> rxs;
+  for (int k = 0; k < 40; ++k) rxs.emplace_back(34.0 + (k % 5) * 40.0, 5.0 + k * 5.1, 1.5);
+  std::vector<TraceResult> serial(rxs.size() * sats.size());
+  for (std::size_t r = 0; r < rxs.size(); ++r)
+    t.trace_all(rxs[r], sats, std::span(serial).subspan(r * sats.size(), sats.size()));
+  std::vector<std::vector<TraceResult>> parallel(4, std::vector<TraceResult>(serial.size()));
+  std::vector<std::thread> threads;
+  for (auto& p : parallel)
+    threads.emplace_back([&] {
+      for (int rep = 0; rep < 20; ++rep)
+        for (std::size_t r = 0; r < rxs.size(); ++r)
+          t.trace_all(rxs[r], sats, std::span(p).subspan(r * sats.size(), sats.size()));
+    });
+  for (auto& th : threads) th.join();
+  int paths = 0;
+  for (const auto& p : parallel)
+    for (std::size_t i = 0; i < serial.size(); ++i) {
+      EXPECT_EQ(p[i].los, serial[i].los);
+      ASSERT_EQ(p[i].n_paths, serial[i].n_paths);
+      for (int k = 0; k < serial[i].n_paths; ++k)
+        EXPECT_EQ(p[i].paths[static_cast<std::size_t>(k)].facade,
+                  serial[i].paths[static_cast<std::size_t>(k)].facade);
+      paths += serial[i].n_paths;
+    }
+  EXPECT_GT(paths, 100);
 }
 
 TEST(RayTracerWall, EmptySceneSeesEverything) {
