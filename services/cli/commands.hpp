@@ -15,5 +15,7 @@ std::function<int()> add_eval_command(CLI::App& app);
 std::function<int()> add_serve_command(CLI::App& app);
 /// Adds `replay` (services/replay) to app.
 std::function<int()> add_replay_command(CLI::App& app);
+/// Adds `sim` (services/sim) to app.
+std::function<int()> add_sim_command(CLI::App& app);
 
 }  // namespace urbantoll::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   runners["eval"] = urbantoll::cli::add_eval_command(app);
   runners["serve"] = urbantoll::cli::add_serve_command(app);
   runners["replay"] = urbantoll::cli::add_replay_command(app);
+  runners["sim"] = urbantoll::cli::add_sim_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

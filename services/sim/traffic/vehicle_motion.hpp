@@ -1,0 +1,75 @@
+// A vehicle driving its route: speed profile (cruise speed by road class, acceleration and
+// braking limits, slowing for turns, random stops at junctions) and lateral lane position.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "sim/signal/random.hpp"
+#include "sim/traffic/route.hpp"
+#include "tolling/map/city_map.hpp"
+
+namespace urbantoll::sim {
+
+struct TrafficOptions {
+  double speed_factor_min = 0.8, speed_factor_max = 1.1;  // per vehicle, on the class speed
+  double acceleration_mps2 = 1.5;
+  double deceleration_mps2 = 2.5;
+  double turn_speed_mps = 5.0;  // through a node where the heading changes more than ...
+  double turn_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;
+  double stop_probability = 0.3;  // at a junction (node with 3 or more segments)
+  double stop_min_s = 3.0, stop_max_s = 20.0;
+  double lateral_wander_sigma_m = 0.2;  // first-order Gauss-Markov around the lane centre ...
+  double lateral_wander_time_s = 10.0;  // ... with this correlation time
+  double antenna_height_m = 1.5;        // above the road (local up = 0)
+  double step_s = 0.05;  // integration step (the epoch interval is cut into equal steps <= this)
+};
+
+/// Cruise speed of a road class (OSM highway tag; "scene" and unknown classes 12 m/s).
+double cruise_speed_mps(const std::string& highway);
+
+struct VehicleState {
+  Eigen::Vector3d enu_m{0, 0, 0};  // antenna, map frame
+  Eigen::Vector3d velocity_enu_mps{0, 0, 0};
+  std::uint32_t segment = 0;
+  double lateral_m = 0.0;  // offset from the segment's centre line, positive to the right of from -> to
+  double speed_mps = 0.0;
+  bool stopped = false;
+};
+
+class VehicleMotion {
+ public:
+  /// route must not be empty. The vehicle starts at a point of its first segment drawn uniformly
+  /// (from its first quarter), at rest, in a random lane of its direction.
+  VehicleMotion(const map::CityMap& m, std::vector<DirectedSegment> route, const TrafficOptions& options,
+                std::uint64_t seed);
+
+  /// Moves on by dt_s (equal steps of at most options.step_s).
+  void advance(double dt_s);
+  VehicleState state() const;
+  double distance_m() const { return distance_m_; }
+
+ private:
+  void step(double h);
+  double limit_at_end() const;  // speed allowed at the end of the current segment
+  void enter_next();
+  Eigen::Vector2d direction(std::size_t k) const;
+
+  const map::CityMap* map_;
+  std::vector<DirectedSegment> route_;
+  TrafficOptions options_;
+  Random rng_;
+  std::size_t index_ = 0;  // current route element
+  double along_m_ = 0.0;   // along the current segment in the driving direction
+  double speed_mps_ = 0.0;
+  double speed_factor_ = 1.0;
+  int lane_ = 0;
+  double wander_m_ = 0.0;
+  bool stop_planned_ = false;
+  double dwell_left_s_ = 0.0;
+  bool parked_ = false;  // end of the route reached
+  double distance_m_ = 0.0;
+};
+
+}  // namespace urbantoll::sim
