@@ -29,9 +29,10 @@ struct TraceResult {
 };
 
 struct RayTracerOptions {
-  int max_bounces = 3;
-  double max_reflection_distance_m = 200.0;  // facades farther than this from the receiver are ignored
-  double grid_cell_m = 20.0;                 // acceleration grid cell size
+  int max_bounces = 3;  // clamped to 0..3
+  // Reflection points farther than this (horizontally) from the receiver are ignored.
+  double max_reflection_distance_m = 200.0;
+  double grid_cell_m = 20.0;  // acceleration grid cell size
   // Facades whose normals are parallel within this angle share one mirror orientation in the
   // reflection search, whose cost grows with the cube of the orientations near the receiver.
   // Paths are always exact (checked by the image method); merged orientations may miss some
