@@ -66,9 +66,7 @@ City make_city(double jitter_rad) {
 }
 
 void run(benchmark::State& state, double jitter_rad) {
-  static const City manhattan = make_city(0.0);
-  static const City jittered = make_city(2.0 * std::numbers::pi / 180.0);
-  const City& city = jitter_rad > 0.0 ? jittered : manhattan;
+  const City city = make_city(jitter_rad);  // built outside the timed loop
   RayTracerOptions options;
   options.max_bounces = static_cast<int>(state.range(0));
   const RayTracer tracer(city.buildings, options);
@@ -95,7 +93,7 @@ void BM_RayTraceManhattan(benchmark::State& state) { run(state, 0.0); }
 
 // The per-epoch part alone: candidate orientations within range, no satellite traced.
 void BM_RayTraceEpochGatherOnly(benchmark::State& state) {
-  static const City city = make_city(0.0);
+  const City city = make_city(0.0);
   const RayTracer tracer(city.buildings);
   std::size_t k = 0;
   for (auto _ : state) {
@@ -104,7 +102,7 @@ void BM_RayTraceEpochGatherOnly(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
-void BM_RayTraceJittered2deg(benchmark::State& state) { run(state, 1.0); }
+void BM_RayTraceJittered2deg(benchmark::State& state) { run(state, 2.0 * std::numbers::pi / 180.0); }
 
 }  // namespace
 
