@@ -14,6 +14,7 @@
 
 #include "tolling/map/footprint.hpp"
 #include "tolling/map/osm_import.hpp"
+#include "tolling/map/tag_values.hpp"
 
 namespace {
 
@@ -297,6 +298,30 @@ TEST(MapOsmImport, NonXmlIsAnError) {
   EXPECT_THROW((void)load_osm(wrong_root), std::runtime_error);
   EXPECT_THROW((void)load_osm(write_temp("empty.osm", "")), std::runtime_error);
   EXPECT_THROW((void)load_osm(kData + "/no/such/file.osm"), std::runtime_error);
+}
+
+TEST(MapTagValues, MetresCountsLevels) {
+  using urbantoll::map::parse_count;
+  using urbantoll::map::parse_levels;
+  using urbantoll::map::parse_metres;
+  EXPECT_EQ(parse_metres("12"), 12.0);
+  EXPECT_EQ(parse_metres("12.5"), 12.5);
+  EXPECT_EQ(parse_metres(" 12 m"), 12.0);
+  EXPECT_EQ(parse_metres("7m"), 7.0);
+  EXPECT_EQ(parse_metres("7,5"), 7.5);
+  EXPECT_FALSE(parse_metres("40 ft"));
+  EXPECT_FALSE(parse_metres("12'"));
+  EXPECT_FALSE(parse_metres("-3"));
+  EXPECT_FALSE(parse_metres("0"));
+  EXPECT_FALSE(parse_metres("nan"));
+  EXPECT_FALSE(parse_metres(""));
+  EXPECT_EQ(parse_count("2"), 2);
+  EXPECT_FALSE(parse_count("2;3"));
+  EXPECT_FALSE(parse_count("0"));
+  EXPECT_FALSE(parse_count("1.5"));
+  EXPECT_EQ(parse_levels("2.5"), 2.5);
+  EXPECT_EQ(parse_levels("0"), 0.0);
+  EXPECT_FALSE(parse_levels("3-4"));
 }
 
 TEST(MapFootprint, CleanerOrientsRepairsAndDrops) {
