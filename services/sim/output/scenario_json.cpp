@@ -75,8 +75,9 @@ std::string scenario_json(const ScenarioInfo& info, const Simulator& sim, const 
                   {"stop_probability", o.traffic.stop_probability},
                   {"stop_min_s", o.traffic.stop_min_s},
                   {"stop_max_s", o.traffic.stop_max_s},
-                  {"lateral_wander_sigma_m", o.traffic.lateral_wander_sigma_m},
-                  {"lateral_wander_time_s", o.traffic.lateral_wander_time_s},
+                  {"lateral_wander_max_m", o.traffic.lateral_wander_max_m},
+                  {"lateral_wander_wavelength_min_m", o.traffic.lateral_wander_wavelength_min_m},
+                  {"lateral_wander_wavelength_max_m", o.traffic.lateral_wander_wavelength_max_m},
                   {"antenna_height_m", o.traffic.antenna_height_m},
                   {"step_s", o.traffic.step_s}};
   j["warnings"] = info.warnings;

@@ -24,7 +24,10 @@ VehicleMotion::VehicleMotion(const map::CityMap& m, std::vector<DirectedSegment>
   speed_factor_ = rng_.uniform(options.speed_factor_min, options.speed_factor_max);
   along_m_ = rng_.uniform(0.0, 0.25) * m.segments[route_[0].segment].length_m;
   lane_ = static_cast<int>(rng_.below(8));  // reduced to the lanes of each segment
-  wander_m_ = rng_.normal(0.0, options.lateral_wander_sigma_m);
+  wander_amplitude_m_ = rng_.uniform(0.0, options.lateral_wander_max_m);
+  wander_wavelength_m_ =
+      rng_.uniform(options.lateral_wander_wavelength_min_m, options.lateral_wander_wavelength_max_m);
+  wander_phase_rad_ = rng_.uniform(0.0, 2.0 * 3.14159265358979323846);
   const std::uint32_t end = exit_node(m, route_[0]);
   stop_planned_ = end < m.segments_at_node.size() && m.segments_at_node[end].size() >= 3 &&
                   rng_.uniform() < options.stop_probability;
@@ -48,8 +51,45 @@ double VehicleMotion::limit_at_end() const {
   return v;
 }
 
+double VehicleMotion::wander() const {
+  return wander_amplitude_m_ *
+         std::sin(2.0 * 3.14159265358979323846 * distance_m_ / wander_wavelength_m_ + wander_phase_rad_);
+}
+
+double VehicleMotion::wander_rate() const {
+  // d wander / d t = d wander / d distance * speed.
+  const double k = 2.0 * 3.14159265358979323846 / wander_wavelength_m_;
+  return wander_amplitude_m_ * k * std::cos(k * distance_m_ + wander_phase_rad_) * speed_mps_;
+}
+
+double VehicleMotion::lane_offset(std::size_t k) const {
+  const auto& seg = map_->segments[route_[k].segment];
+  // Right-hand traffic: the lanes of one direction lie right of the centre line (all of the
+  // carriageway for a one-way road).
+  const int lanes_dir = seg.oneway ? std::max(1, seg.lanes) : std::max(1, seg.lanes / 2);
+  const int lane = lane_ % lanes_dir;
+  const double width = seg.width_m > 0 ? seg.width_m : 3.5 * std::max(1, seg.lanes);
+  if (seg.oneway) return -width / 2.0 + (lane + 0.5) * width / lanes_dir;
+  return (lane + 0.5) * width / (2.0 * lanes_dir);
+}
+
+double VehicleMotion::corner(std::size_t k) const {
+  if (k + 1 >= route_.size()) return 0.0;
+  const Eigen::Vector2d d1 = direction(k), d2 = direction(k + 1);
+  const double turn = std::atan2(d1.x() * d2.y() - d1.y() * d2.x(), d1.dot(d2));  // > 0: left
+  if (std::abs(turn) > 120.0 * 3.14159265358979323846 / 180.0) return 0.0;
+  const double c = (lane_offset(k) + wander()) * std::tan(turn / 2.0);
+  // Never cut more than half of either segment.
+  const double lim = 0.5 * std::min(map_->segments[route_[k].segment].length_m,
+                                    map_->segments[route_[k + 1].segment].length_m);
+  return std::clamp(c, -lim, lim);
+}
+
 void VehicleMotion::enter_next() {
-  along_m_ -= map_->segments[route_[index_].segment].length_m;
+  // The offset paths meet at `corner` from the node: continue on the next element from the same
+  // point (along = -corner), so the antenna's path has no jump at the junction.
+  const double c = corner(index_);
+  along_m_ -= map_->segments[route_[index_].segment].length_m + 2.0 * c;
   ++index_;
   const std::uint32_t end = exit_node(*map_, route_[index_]);
   stop_planned_ = end < map_->segments_at_node.size() && map_->segments_at_node[end].size() >= 3 &&
@@ -57,9 +97,6 @@ void VehicleMotion::enter_next() {
 }
 
 void VehicleMotion::step(double h) {
-  // Lateral wander: first-order Gauss-Markov.
-  const double phi = std::exp(-h / options_.lateral_wander_time_s);
-  wander_m_ = phi * wander_m_ + std::sqrt(1.0 - phi * phi) * options_.lateral_wander_sigma_m * rng_.normal();
   if (parked_) return;
   if (dwell_left_s_ > 0.0) {
     dwell_left_s_ -= h;
@@ -70,21 +107,26 @@ void VehicleMotion::step(double h) {
     return;
   }
   const auto& seg = map_->segments[route_[index_].segment];
-  const double remaining = std::max(0.0, seg.length_m - along_m_);
+  const double end_m = seg.length_m + corner(index_);
+  const double remaining = std::max(0.0, end_m - along_m_);
   const double cruise = cruise_speed_mps(seg.highway) * speed_factor_;
   const double v_end = limit_at_end();
   const double v_allow = std::sqrt(v_end * v_end + 2.0 * options_.deceleration_mps2 * remaining);
   const double desired = std::min(cruise, v_allow);
+  const double v0 = speed_mps_;
   if (speed_mps_ < desired) {
     speed_mps_ = std::min(desired, speed_mps_ + options_.acceleration_mps2 * h);
   } else {
     speed_mps_ = std::max(desired, speed_mps_ - 2.0 * options_.deceleration_mps2 * h);
   }
+  // Trapezoidal: positions are exact for the piecewise-constant acceleration, so the velocity
+  // (and the Doppler made from it) agrees with the positions.
+  const double ds = 0.5 * (v0 + speed_mps_) * h;
   const bool stopping = v_end == 0.0;
-  if (stopping && remaining < 0.5 && speed_mps_ < 1.0) {
+  if (stopping && ((remaining < 0.05 && speed_mps_ < 0.5) || ds >= remaining)) {
     // At the stop line: stand still, then dwell (a planned stop) or park (end of the route).
     distance_m_ += remaining;
-    along_m_ = seg.length_m;
+    along_m_ = end_m;
     speed_mps_ = 0.0;
     if (index_ + 1 >= route_.size()) {
       parked_ = true;
@@ -94,10 +136,9 @@ void VehicleMotion::step(double h) {
     }
     return;
   }
-  const double ds = speed_mps_ * h;
   along_m_ += ds;
   distance_m_ += ds;
-  while (along_m_ >= map_->segments[route_[index_].segment].length_m) {
+  while (along_m_ >= map_->segments[route_[index_].segment].length_m + corner(index_)) {
     if (index_ + 1 >= route_.size()) {
       along_m_ = map_->segments[route_[index_].segment].length_m;
       speed_mps_ = 0.0;
@@ -117,28 +158,15 @@ void VehicleMotion::advance(double dt_s) {
 
 VehicleState VehicleMotion::state() const {
   const DirectedSegment d = route_[index_];
-  const auto& seg = map_->segments[d.segment];
   const Eigen::Vector2d dir = direction(index_);
   const Eigen::Vector2d right(dir.y(), -dir.x());
   const Eigen::Vector2d start = map_->nodes[entry_node(*map_, d)].en_m;
-  // Right-hand traffic: the lanes of one direction lie right of the centre line (all of the
-  // carriageway for a one-way road).
-  const int lanes_dir = seg.oneway ? std::max(1, seg.lanes) : std::max(1, seg.lanes / 2);
-  const int lane = lane_ % lanes_dir;
-  const double width = seg.width_m > 0 ? seg.width_m : 3.5 * std::max(1, seg.lanes);
-  double offset = 0.0;
-  if (seg.oneway) {
-    const double w = width / lanes_dir;
-    offset = -width / 2.0 + (lane + 0.5) * w;
-  } else {
-    const double w = width / (2.0 * lanes_dir);
-    offset = (lane + 0.5) * w;
-  }
-  offset += wander_m_;
-  const Eigen::Vector2d p = start + dir * std::min(along_m_, seg.length_m) + right * offset;
+  const double offset = lane_offset(index_) + wander();
+  const Eigen::Vector2d p = start + dir * along_m_ + right * offset;
+  const Eigen::Vector2d v = dir * speed_mps_ + right * wander_rate();
   VehicleState s;
   s.enu_m = Eigen::Vector3d(p.x(), p.y(), options_.antenna_height_m);
-  s.velocity_enu_mps = Eigen::Vector3d(dir.x() * speed_mps_, dir.y() * speed_mps_, 0.0);
+  s.velocity_enu_mps = Eigen::Vector3d(v.x(), v.y(), 0.0);
   s.segment = d.segment;
   s.lateral_m = d.forward ? offset : -offset;
   s.speed_mps = speed_mps_;

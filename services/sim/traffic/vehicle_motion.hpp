@@ -20,9 +20,10 @@ struct TrafficOptions {
   double turn_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;
   double stop_probability = 0.3;  // at a junction (node with 3 or more segments)
   double stop_min_s = 3.0, stop_max_s = 20.0;
-  double lateral_wander_sigma_m = 0.2;  // first-order Gauss-Markov around the lane centre ...
-  double lateral_wander_time_s = 10.0;  // ... with this correlation time
-  double antenna_height_m = 1.5;        // above the road (local up = 0)
+  double lateral_wander_max_m = 0.3;  // weave around the lane centre: amplitude uniform in [0, max] ...
+  double lateral_wander_wavelength_min_m = 200.0,
+         lateral_wander_wavelength_max_m = 600.0;  // ... per distance
+  double antenna_height_m = 1.5;                   // above the road (local up = 0)
   double step_s = 0.05;  // integration step (the epoch interval is cut into equal steps <= this)
 };
 
@@ -55,6 +56,12 @@ class VehicleMotion {
   double limit_at_end() const;  // speed allowed at the end of the current segment
   void enter_next();
   Eigen::Vector2d direction(std::size_t k) const;
+  double lane_offset(std::size_t k) const;  // lane centre right of the driving direction
+  double wander() const;
+  double wander_rate() const;
+  /// Where the offset paths of route elements k and k+1 meet, along k from its end node
+  /// (negative: before the node): offset * tan(turn / 2); 0 for the last element or a U-turn.
+  double corner(std::size_t k) const;
 
   const map::CityMap* map_;
   std::vector<DirectedSegment> route_;
@@ -65,7 +72,7 @@ class VehicleMotion {
   double speed_mps_ = 0.0;
   double speed_factor_ = 1.0;
   int lane_ = 0;
-  double wander_m_ = 0.0;
+  double wander_amplitude_m_ = 0.0, wander_wavelength_m_ = 400.0, wander_phase_rad_ = 0.0;
   bool stop_planned_ = false;
   double dwell_left_s_ = 0.0;
   bool parked_ = false;  // end of the route reached
