@@ -168,15 +168,6 @@ int run_sim(const SimArgs& a) {
   so.strength.reflection_loss_db = a.reflection_loss_db;
   so.dll.correlator_spacing_chips = a.correlator_spacing;
 
-  const sim::SkyReport sky =
-      sim::check_sky(nav.store, nav.kepler, mask, city.origin, so.start, so.duration_s);
-  for (const auto& w : sky.warnings) std::fprintf(stderr, "sim: warning: %s\n", w.c_str());
-
-  sim::RayTracerOptions to;
-  to.max_bounces = a.max_bounces;
-  const sim::RayTracer tracer(city.buildings, to);
-  sim::Simulator simulator(city, tracer, nav.store, so);
-
   // RINEX systems: those simulated that the navigation data hold.
   std::string letters;
   std::map<int, int> glonass;
@@ -196,6 +187,15 @@ int run_sim(const SimArgs& a) {
   }
   if (letters.empty())
     throw std::runtime_error("the navigation data hold no satellite of the systems " + a.systems);
+
+  const sim::SkyReport sky =
+      sim::check_sky(nav.store, nav.kepler, mask, city.origin, so.start, so.duration_s);
+  for (const auto& w : sky.warnings) std::fprintf(stderr, "sim: warning: %s\n", w.c_str());
+
+  sim::RayTracerOptions to;
+  to.max_bounces = a.max_bounces;
+  const sim::RayTracer tracer(city.buildings, to);
+  sim::Simulator simulator(city, tracer, nav.store, so);
 
   sim::RunWriterOptions wo;
   wo.dir = a.out;
