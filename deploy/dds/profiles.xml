@@ -102,7 +102,7 @@
           <max_samples>-1</max_samples>
           <max_instances>200000</max_instances>
           <max_samples_per_instance>1000</max_samples_per_instance>
-          <allocated_samples>1000</allocated_samples>
+          <allocated_samples>20000</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -113,10 +113,13 @@
           <kind>VOLATILE</kind>
         </durability>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <!-- For publishers: epochs reliable keep-all with a bounded queue (write() blocks instead of
-         dropping), ephemerides and ionosphere transient-local. -->
+         dropping), ephemerides and ionosphere transient-local. allocated_samples = max_samples:
+         Fast DDS 2.9 grows a matched reader's change list one element at a time beyond
+         allocated_samples (a copy of the list per write while the reader lags). -->
     <data_writer profile_name="urbantoll_epoch_writer">
       <topic>
         <historyQos>
@@ -126,7 +129,7 @@
           <max_samples>200000</max_samples>
           <max_instances>100000</max_instances>
           <max_samples_per_instance>2</max_samples_per_instance>
-          <allocated_samples>1000</allocated_samples>
+          <allocated_samples>200000</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -137,6 +140,7 @@
           </max_blocking_time>
         </reliability>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_writer profile_name="urbantoll_ephemeris_writer">

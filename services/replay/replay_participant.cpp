@@ -45,7 +45,12 @@ fdds::DataWriterQos epoch_writer_qos(const fdds::Publisher& pub, std::size_t veh
   q.resource_limits().max_instances = instances;
   q.resource_limits().max_samples_per_instance = per_instance;
   q.resource_limits().max_samples = instances * per_instance;
-  q.resource_limits().allocated_samples = std::min<std::int32_t>(1000, instances * per_instance);
+  // Reserve room for every sample the queue may hold: Fast DDS 2.9 sizes each matched reader's
+  // list of changes from allocated_samples and grows it one element at a time beyond that (a
+  // reallocation and copy of the whole list per write once the reader lagged by more than 1000
+  // samples). Payloads are allocated per sample, at its size, rather than preallocated.
+  q.resource_limits().allocated_samples = instances * per_instance;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   return q;
 }
 

@@ -57,7 +57,11 @@ fdds::DataWriterQos fix_writer_qos() {
   q.resource_limits().max_samples = fdds::LENGTH_UNLIMITED;
   q.resource_limits().max_instances = 200000;
   q.resource_limits().max_samples_per_instance = 1000;
-  q.resource_limits().allocated_samples = 1000;
+  // Fast DDS 2.9 sizes each matched reader's list of changes from allocated_samples and grows it
+  // one element at a time beyond (a copy of the whole list per write while a reader lags): room
+  // for 20000 unacknowledged fixes up front; payloads allocated on demand and reused.
+  q.resource_limits().allocated_samples = 20000;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   return q;
 }
 
