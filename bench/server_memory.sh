@@ -9,7 +9,11 @@
 # (keep-last 100), the SQLite page cache growth, and allocator slack.
 #
 # Env: URBANTOLL_BIN, DOMAIN (91, 90-99 only), SIZES ("1000 10000 100000"), EPOCHS (3 per vehicle),
-# REPLAY_TIMEOUT (240 s per size; per_vehicle_B is over the vehicles tracked when it stopped).
+# REPLAY_TIMEOUT (240 s per size; per_vehicle_B is over the vehicles tracked when it stopped),
+# SPEED (replay --speed, max), REPLAY_ARGS (e.g. --stagger), SERVE_ARGS (extra serve options).
+# At --speed max the whole fleet arrives as one burst and the RSS also holds the burst's buffers
+# (DDS history, shard queues) at their peak; the steady-state figure of the issue comes from a
+# paced, staggered run: SPEED=0.04 REPLAY_ARGS=--stagger EPOCHS=2 SIZES=100000 (4000 epochs/s).
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -47,7 +51,7 @@ for n in $sizes; do
   port=$(free_port)
   rm -f "$work"/m.db*
   "$bin" serve --domain "$domain" --db "$work/m.db" --metrics-port "$port" --duration 600 \
-    --nav "${nav}" >"$work/serve.out" 2>"$work/serve.err" &
+    --nav "${nav}" ${SERVE_ARGS:-} >"$work/serve.out" 2>"$work/serve.err" &
   server_pid=$!
   sleep 2
   rss0=$(rss_kib "$server_pid")
@@ -55,7 +59,7 @@ for n in $sizes; do
   # Bounded: with 100k vehicles new instances arrived at only ~160/s here; after REPLAY_TIMEOUT
   # the replay is stopped and the RSS is divided by the vehicles actually tracked.
   timeout -k 10 -s INT "$replay_timeout" "$bin" replay --source "$obs" --vehicles "$n" --limit "$epochs" \
-    --speed max --domain "$domain" --wait-fixes 120 >"$work/replay.out" 2>"$work/replay.err" || true
+    --speed "${SPEED:-max}" ${REPLAY_ARGS:-} --domain "$domain" --wait-fixes 120 >"$work/replay.out" 2>"$work/replay.err" || true
   want=$((n * epochs))
   for _ in $(seq 1 100); do  # the store commits every 100 ms
     [[ $(metric "$port" urbantoll_fixes_stored_total) -ge $(metric "$port" urbantoll_fixes_published_total) ]] \

@@ -1,6 +1,7 @@
 #include "replay/fleet.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -80,6 +81,18 @@ std::vector<Source> load_sources(const std::vector<SourcePath>& paths, const std
 
 double epoch_time_s(const gnss::ObsEpoch& e) {
   return e.gps_time_valid ? service::gps_seconds(e.time) : e.stamp_s;
+}
+
+double median_epoch_interval_s(const std::vector<Source>& sources) {
+  std::vector<double> d;
+  for (const auto& s : sources)
+    for (std::size_t i = 1; i < s.epochs.size(); ++i) {
+      const double dt = epoch_time_s(s.epochs[i]) - epoch_time_s(s.epochs[i - 1]);
+      if (dt > 0.0 && std::isfinite(dt)) d.push_back(dt);
+    }
+  if (d.empty()) return 1.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  return d[d.size() / 2];
 }
 
 std::vector<Vehicle> make_vehicles(std::size_t sources, std::size_t count, const std::string& prefix) {

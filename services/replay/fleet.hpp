@@ -32,6 +32,8 @@ std::vector<Source> load_sources(const std::vector<SourcePath>& paths, const std
 
 /// Time of an epoch on one scale for ordering and pacing: GPS seconds, or the data-set stamp.
 double epoch_time_s(const gnss::ObsEpoch& e);
+/// Median spacing of consecutive epochs over all sources (1 s when there are fewer than two).
+double median_epoch_interval_s(const std::vector<Source>& sources);
 
 struct Vehicle {
   std::string id;

@@ -33,6 +33,7 @@ struct ReplayArgs {
   std::string systems = "GRECJ";
   std::size_t vehicles = 0;
   std::string speed = "max";
+  bool stagger = false;  // spread the vehicles' epochs over the epoch interval
   int domain = 0;
   std::string id_prefix = "veh";
   double wait_fixes_s = 10.0;
@@ -123,6 +124,14 @@ int run_replay(const ReplayArgs& a) {
     throw std::runtime_error("no PositionFix writer matched on domain " + std::to_string(a.domain) +
                              " within " + seconds(a.match_timeout_s) + " s");
 
+  // --stagger: vehicle i publishes i/N of an epoch interval after the epoch time, as a fleet whose
+  // receivers report at whole seconds but whose uplinks are spread, instead of all at once.
+  std::vector<double> phase_s(vehicles.size(), 0.0);
+  if (a.stagger && speed > 0.0) {
+    const double interval_s = replay::median_epoch_interval_s(sources);
+    for (std::size_t i = 0; i < vehicles.size(); ++i)
+      phase_s[i] = interval_s * static_cast<double>(i) / static_cast<double>(vehicles.size());
+  }
   replay::EpochMerge merge(sources, vehicles);
   ProgressBar bar("replay", merge.total());
   std::size_t published = 0;  // valid epochs
@@ -134,8 +143,10 @@ int run_replay(const ReplayArgs& a) {
   while (merge.next(item)) {
     if (published == 0) first_time = item.time_s;
     if (speed > 0.0) {
-      const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                   std::chrono::duration<double>((item.time_s - first_time) / speed));
+      const auto due =
+          start +
+          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+              std::chrono::duration<double>((item.time_s - first_time + phase_s[item.vehicle]) / speed));
       std::this_thread::sleep_until(due);
     }
     auto& v = vehicles[item.vehicle];
@@ -207,6 +218,8 @@ std::function<int()> add_replay_command(CLI::App& app) {
   s->add_option("--vehicles", args->vehicles,
                 "Number of vehicles (sources cloned round-robin; 0 = one per source)")
       ->capture_default_str();
+  s->add_flag("--stagger", args->stagger,
+              "With a paced --speed: spread the vehicles' epochs evenly over the epoch interval");
   s->add_option("--speed", args->speed, "Replay speed: factor of real time (1 = real time), or max")
       ->capture_default_str();
   s->add_option("--domain", args->domain, "DDS domain id")->capture_default_str();
