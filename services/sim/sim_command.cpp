@@ -44,6 +44,7 @@ struct SimArgs {
   int max_bounces = 3;
   double reflection_loss_db = 7.0;
   double correlator_spacing = 0.5;
+  double cn0_zenith_dbhz = 47.0, cn0_horizon_dbhz = 32.0, tracking_threshold_dbhz = 20.0;
   bool no_noise = false, no_atmosphere = false, no_multipath = false, no_clock = false, no_carrier = false;
   bool quiet = false;
 };
@@ -130,6 +131,10 @@ int run_sim(const SimArgs& a) {
   if (!(a.correlator_spacing > 0.0 && a.correlator_spacing <= 1.0))
     throw std::invalid_argument("--correlator-spacing must be in (0, 1] chip");
   if (!(a.reflection_loss_db >= 0.0)) throw std::invalid_argument("--reflection-loss must be >= 0 dB");
+  if (!(a.cn0_zenith_dbhz >= a.cn0_horizon_dbhz) || !(a.cn0_horizon_dbhz > 0.0) || a.cn0_zenith_dbhz > 70.0)
+    throw std::invalid_argument("--cn0-zenith and --cn0-horizon: 0 < horizon <= zenith <= 70 dB-Hz");
+  if (!(a.tracking_threshold_dbhz >= 0.0))
+    throw std::invalid_argument("--tracking-threshold must be >= 0 dB-Hz");
   const std::uint32_t mask = gnss::system_mask_from_string(a.systems) & 0x1Fu;
   const auto nav_files = service::split_commas(a.nav);
   if (nav_files.empty()) throw std::invalid_argument("--nav needs at least one navigation file");
@@ -167,6 +172,9 @@ int run_sim(const SimArgs& a) {
   so.carrier = !a.no_carrier;
   so.strength.reflection_loss_db = a.reflection_loss_db;
   so.dll.correlator_spacing_chips = a.correlator_spacing;
+  so.strength.cn0_zenith_dbhz = a.cn0_zenith_dbhz;
+  so.strength.cn0_horizon_dbhz = a.cn0_horizon_dbhz;
+  so.strength.tracking_threshold_dbhz = a.tracking_threshold_dbhz;
 
   // RINEX systems: those simulated that the navigation data hold.
   std::string letters;
@@ -285,6 +293,13 @@ std::function<int()> add_sim_command(CLI::App& app) {
   s->add_option("--reflection-loss", args->reflection_loss_db, "Signal loss per reflection [dB]")
       ->capture_default_str();
   s->add_option("--correlator-spacing", args->correlator_spacing, "DLL early-late spacing [chips]")
+      ->capture_default_str();
+  s->add_option("--cn0-zenith", args->cn0_zenith_dbhz, "Direct-signal C/N0 at 90 deg [dB-Hz]")
+      ->capture_default_str();
+  s->add_option("--cn0-horizon", args->cn0_horizon_dbhz, "Direct-signal C/N0 at 0 deg [dB-Hz]")
+      ->capture_default_str();
+  s->add_option("--tracking-threshold", args->tracking_threshold_dbhz,
+                "Signals below are not tracked [dB-Hz]")
       ->capture_default_str();
   s->add_flag("--no-noise", args->no_noise, "No thermal noise and C/N0 fading (tests)");
   s->add_flag("--no-atmosphere", args->no_atmosphere, "No ionosphere and troposphere (tests)");
