@@ -125,7 +125,8 @@ int run_sim(const SimArgs& a) {
     throw std::invalid_argument("give exactly one of --city FILE.osm and --scene NAME");
   if (!(a.duration_s > 0.0) || a.duration_s > 7.0 * 86400.0)
     throw std::invalid_argument("--duration must be in (0, 604800] s");
-  if (a.vehicles < 1 || a.vehicles > 100000) throw std::invalid_argument("--vehicles must be in 1..100000");
+  // About 16 KiB of state per vehicle (its epoch buffer and satellite channels).
+  if (a.vehicles < 1 || a.vehicles > 20000) throw std::invalid_argument("--vehicles must be in 1..20000");
   if (!(a.rate_hz >= 1.0 && a.rate_hz <= 10.0)) throw std::invalid_argument("--rate must be within 1..10 Hz");
   if (a.max_bounces < 0 || a.max_bounces > 3) throw std::invalid_argument("--max-bounces must be in 0..3");
   if (!(a.correlator_spacing > 0.0 && a.correlator_spacing <= 1.0))

@@ -1,5 +1,6 @@
 #include "sim/output/run_writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -11,10 +12,6 @@ namespace urbantoll::sim {
 
 const char* const kTruthCsvHeader = "vehicle,week,tow,x,y,z,lat,lon,h,segment,lateral\n";
 const char* const kLabelsCsvHeader = "vehicle,week,tow,sys,prn,class,reflections,extra_m\n";
-
-namespace {
-constexpr std::size_t kFlushBytes = 1 << 20;
-}
 
 void append_truth_row(std::string& out, const std::string& vehicle, const VehicleTruth& t,
                       const map::CityMap& map) {
@@ -68,7 +65,10 @@ RunWriter::RunWriter(RunWriterOptions options, const map::CityMap& map,
 RunWriter::~RunWriter() = default;
 
 void RunWriter::append(File& f, bool force) {
-  if (!force && f.buffer.size() < kFlushBytes) return;
+  // About 64 MiB of buffers in all, 16 KiB to 1 MiB per file.
+  const std::size_t flush_bytes = std::clamp<std::size_t>((std::size_t{64} << 20) / (2 * ids_.size() + 2),
+                                                          std::size_t{16} << 10, std::size_t{1} << 20);
+  if (!force && f.buffer.size() < flush_bytes) return;
   std::ofstream out(f.path,
                     f.created ? std::ios::binary | std::ios::app : std::ios::binary | std::ios::trunc);
   out.write(f.buffer.data(), static_cast<std::streamsize>(f.buffer.size()));

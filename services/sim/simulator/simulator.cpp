@@ -56,7 +56,7 @@ struct Vehicle {
   ReceiverClock clock;
   Random clock_rng;
   Random noise_rng;
-  std::vector<Channel> channels;  // by SatId::index()
+  std::vector<Channel> channels;  // by slot (Impl::slot_of_sat)
 };
 
 }  // namespace
@@ -69,6 +69,7 @@ struct Simulator::Impl {
   std::vector<std::string> ids;
   std::vector<Vehicle> vehicles;
   SatStateCache cache;
+  std::vector<std::int16_t> slot_of_sat;  // SatId::index() -> channel slot (the cache's candidates)
   Random atmosphere_rng;
   TruthIonosphere iono;
   TruthTroposphere tropo;
@@ -101,6 +102,9 @@ struct Simulator::Impl {
     options.start = round_100ns(options.start);
     n_epochs = std::max<std::size_t>(
         1, static_cast<std::size_t>(std::floor(options.duration_s * options.rate_hz + 1e-9)));
+    slot_of_sat.assign(gnss::kMaxSatIndex, -1);
+    for (std::size_t i = 0; i < cache.candidates().size(); ++i)
+      slot_of_sat[static_cast<std::size_t>(cache.candidates()[i].index())] = static_cast<std::int16_t>(i);
     ecef_to_enu = gnss::ecef_to_enu_rotation(m.origin.lat_rad, m.origin.lon_rad);
     origin_ecef = gnss::geodetic_to_ecef(m.origin);
     std::vector<DirectedSegment> given;
@@ -180,7 +184,8 @@ void Simulator::Impl::simulate_vehicle(std::size_t vi, const gnss::GpsTime& t, V
     const CachedSat& cs = sats[sat_of_ray[r]];
     const EmissionGeometry& g = geometry[sat_of_ray[r]];
     const TraceResult& tr = traces[r];
-    Channel& ch = veh.channels[static_cast<std::size_t>(cs.sat.index())];
+    Channel& ch =
+        veh.channels[static_cast<std::size_t>(slot_of_sat[static_cast<std::size_t>(cs.sat.index())])];
     const bool was_tracked = ch.tracked;
     ch.tracked = false;
     if (!tr.los && tr.n_paths == 0) continue;  // blocked: not tracked
