@@ -1,5 +1,6 @@
 // `urbantoll sim`: simulates a fleet driving a city (OSM file or synthetic scene) under real
 // broadcast satellites and writes the observations, truth, labels, map and scenario (docs/sim.md).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -94,8 +95,36 @@ gnss::GpsTime parse_start(const std::string& s) {
 struct NavData {
   gnss::NavStore store;
   std::vector<gnss::KeplerEphemeris> kepler;
-  std::optional<gnss::GpsTime> first_epoch;
+  std::vector<gnss::GpsTime> epochs;  // toe of every record
 };
+
+/// Default start: the first record epoch (toe, rounded up to the second) at which at least half
+/// as many satellites have a valid record as at the best such epoch (and at least 4): files often
+/// carry a few stale records days older than the rest.
+gnss::GpsTime default_start(const NavData& nav, std::uint32_t mask) {
+  std::vector<std::int64_t> cand;
+  for (const auto& t : nav.epochs) cand.push_back(t.whole_seconds() + (t.fraction_s() > 0 ? 1 : 0));
+  std::sort(cand.begin(), cand.end());
+  cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+  std::vector<gnss::SatId> sats;
+  for (const auto s : nav.store.satellites())
+    if (mask & (1u << static_cast<int>(s.system))) sats.push_back(s);
+  std::vector<int> counts;
+  int best = 0;
+  for (const std::int64_t c : cand) {
+    const gnss::GpsTime t = gnss::GpsTime::from_seconds(c, 0.0);
+    int n = 0;
+    for (const auto s : sats) n += nav.store.state(s, t).has_value();
+    counts.push_back(n);
+    best = std::max(best, n);
+  }
+  const int need = std::max(4, (best + 1) / 2);
+  for (std::size_t i = 0; i < cand.size(); ++i)
+    if (counts[i] >= need) return gnss::GpsTime::from_seconds(cand[i], 0.0);
+  if (cand.empty()) throw std::runtime_error("the navigation file(s) hold no record");
+  throw std::runtime_error(
+      "the navigation data never serve 4 satellites of the chosen systems at once: give --start");
+}
 
 NavData read_nav(const std::vector<std::string>& files) {
   NavData nav;
@@ -104,18 +133,18 @@ NavData read_nav(const std::vector<std::string>& files) {
     for (const auto& e : c.kepler) {
       nav.store.add(e);
       nav.kepler.push_back(e);
-      if (!nav.first_epoch || e.toc < *nav.first_epoch) nav.first_epoch = e.toc;
+      nav.epochs.push_back(e.toe);
     }
     for (const auto& e : c.glonass) {
       nav.store.add(e);
-      if (!nav.first_epoch || e.toe < *nav.first_epoch) nav.first_epoch = e.toe;
+      nav.epochs.push_back(e.toe);
     }
     if (c.gps_klobuchar.valid) nav.store.gps_klobuchar = c.gps_klobuchar;
     if (c.beidou_klobuchar.valid) nav.store.beidou_klobuchar = c.beidou_klobuchar;
     if (c.leap_seconds >= 0) nav.store.leap_seconds = c.leap_seconds;
   }
   nav.store.finalize();
-  if (!nav.first_epoch)
+  if (nav.epochs.empty())
     throw std::runtime_error("the navigation file(s) hold no GPS/Galileo/BeiDou/QZSS/GLONASS record");
   return nav;
 }
@@ -155,10 +184,7 @@ int run_sim(const SimArgs& a) {
   if (city.segments.empty()) throw std::runtime_error("the map has no road segment to drive on");
 
   sim::SimulatorOptions so;
-  so.start = a.start.empty()
-                 ? gnss::GpsTime::from_seconds(
-                       nav.first_epoch->whole_seconds() + (nav.first_epoch->fraction_s() > 0 ? 1 : 0), 0.0)
-                 : parse_start(a.start);
+  so.start = a.start.empty() ? default_start(nav, mask) : parse_start(a.start);
   so.duration_s = a.duration_s;
   so.rate_hz = a.rate_hz;
   so.vehicles = a.vehicles;
