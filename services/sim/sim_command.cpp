@@ -101,7 +101,7 @@ struct NavData {
 /// Default start: the first record epoch (toe, rounded up to the second) at which at least half
 /// as many satellites have a valid record as at the best such epoch (and at least 4): files often
 /// carry a few stale records days older than the rest.
-gnss::GpsTime default_start(const NavData& nav, std::uint32_t mask) {
+gnss::GpsTime default_start(const NavData& nav, std::uint32_t mask, const std::string& systems) {
   std::vector<std::int64_t> cand;
   for (const auto& t : nav.epochs) cand.push_back(t.whole_seconds() + (t.fraction_s() > 0 ? 1 : 0));
   std::sort(cand.begin(), cand.end());
@@ -109,6 +109,8 @@ gnss::GpsTime default_start(const NavData& nav, std::uint32_t mask) {
   std::vector<gnss::SatId> sats;
   for (const auto s : nav.store.satellites())
     if (mask & (1u << static_cast<int>(s.system))) sats.push_back(s);
+  if (sats.empty())
+    throw std::runtime_error("the navigation data hold no satellite of the systems " + systems);
   std::vector<int> counts;
   int best = 0;
   for (const std::int64_t c : cand) {
@@ -184,7 +186,7 @@ int run_sim(const SimArgs& a) {
   if (city.segments.empty()) throw std::runtime_error("the map has no road segment to drive on");
 
   sim::SimulatorOptions so;
-  so.start = a.start.empty() ? default_start(nav, mask) : parse_start(a.start);
+  so.start = a.start.empty() ? default_start(nav, mask, a.systems) : parse_start(a.start);
   so.duration_s = a.duration_s;
   so.rate_hz = a.rate_hz;
   so.vehicles = a.vehicles;

@@ -35,7 +35,8 @@ inline map::CityMap square_loop(double side_m = 400.0) {
   return m;
 }
 
-/// The loop with a 40 m high, 10 m deep building along the north side of its southern road.
+/// The loop with its southern road in a canyon: a 40 m high building along its north side and a
+/// 12 m high one along its south side, both 10 m deep, 10 m from the centre line.
 inline map::CityMap loop_with_wall(double side_m = 400.0) {
   map::CityMap m = square_loop(side_m);
   map::Building b;
@@ -43,6 +44,10 @@ inline map::CityMap loop_with_wall(double side_m = 400.0) {
   b.footprint_en_m = {{20, 10}, {side_m - 20, 10}, {side_m - 20, 20}, {20, 20}};
   b.height_m = 40.0;
   b.height_source = map::HeightSource::scene;
+  m.buildings.push_back(b);
+  b.id = 2;
+  b.footprint_en_m = {{20, -20}, {side_m - 20, -20}, {side_m - 20, -10}, {20, -10}};
+  b.height_m = 12.0;
   m.buildings.push_back(b);
   return m;
 }

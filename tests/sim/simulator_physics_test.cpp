@@ -197,6 +197,7 @@ TEST(SimPhysics, LabelsAgreeWithTheRayTracer) {
   Simulator sim(city, tracer, brdc(), o);
   std::vector<VehicleEpoch> epochs;
   int counts[3] = {0, 0, 0};
+  int with_mp_error = 0;
   while (sim.next(epochs)) {
     for (const VehicleEpoch& e : epochs) {
       for (std::size_t i = 0; i < e.labels.size(); ++i) {
@@ -208,6 +209,17 @@ TEST(SimPhysics, LabelsAgreeWithTheRayTracer) {
         ++counts[static_cast<int>(l.cls)];
         if (tr.los) {
           EXPECT_EQ(l.cls, tr.n_paths > 0 ? SignalClass::multipath : SignalClass::los);
+          // The DLL error is bounded by d/2 plus the longest delay within the correlators' reach.
+          const double chip_m = 293.052;
+          double reach_m = 0;
+          for (int k = 0; k < tr.n_paths; ++k)
+            if (tr.paths[static_cast<std::size_t>(k)].extra_m < 1.25 * chip_m)
+              reach_m = std::max(reach_m, tr.paths[static_cast<std::size_t>(k)].extra_m);
+          EXPECT_LE(std::abs(l.multipath_m), 0.25 * chip_m + reach_m + 1e-6);
+          if (tr.n_paths == 0) {
+            EXPECT_EQ(l.multipath_m, 0.0);
+          }
+          if (l.multipath_m != 0.0) ++with_mp_error;
         } else {
           ASSERT_GT(tr.n_paths, 0) << "a blocked satellite was tracked";
           EXPECT_EQ(l.cls, SignalClass::nlos);
@@ -222,7 +234,9 @@ TEST(SimPhysics, LabelsAgreeWithTheRayTracer) {
     }
   }
   EXPECT_GT(counts[0], 0);
-  EXPECT_GT(counts[1] + counts[2], 0);
+  EXPECT_GT(counts[1], 0);
+  EXPECT_GT(counts[2], 0);
+  EXPECT_GT(with_mp_error, 0);
 }
 
 TEST(SimPhysics, SameSeedSameEpochsOtherSeedOthers) {
