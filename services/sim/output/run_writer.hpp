@@ -1,6 +1,5 @@
-// Files of one simulator run: DIR/<vehicle>.obs (RINEX 3.03), DIR/truth.csv and per-vehicle
-// DIR/<vehicle>.truth.csv, DIR/labels.csv, the map (roads/buildings GeoJSON). Epochs come from
-// the Simulator; nothing here simulates.
+// Files of one simulator run: <vehicle>.obs (RINEX 3.03), truth.csv and <vehicle>.truth.csv,
+// labels.csv, roads/buildings GeoJSON, written from the Simulator's epochs (nothing simulated here).
 #pragma once
 
 #include <cstdio>

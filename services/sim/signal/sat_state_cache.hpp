@@ -1,6 +1,5 @@
-// Satellite states of one epoch time, shared by every vehicle: broadcast orbit and clock at the
-// emission time seen from the scene's origin, and the exact emission geometry for any receiver
-// nearby (emission-time iteration, Earth rotation during the flight) from that reference.
+// Satellite states of one epoch time, shared by all vehicles (broadcast orbit/clock at the origin's
+// emission time), and the exact emission geometry (flight time, Earth rotation) for any receiver.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,5 @@
-// Truth ionosphere of the simulator, deliberately not the Klobuchar model the solver removes:
-// Klobuchar's vertical delay scaled by a slowly varying factor plus a travelling TEC wave, on a
-// 450 km thin shell with the single-layer mapping (Klobuchar uses 350 km and its own obliquity).
+// Truth ionosphere, deliberately not the solver's Klobuchar: its vertical delay x a slowly varying
+// scale + a travelling wave, on a 450 km shell with the single-layer mapping (Klobuchar: 350 km, F).
 #pragma once
 
 #include "gnss/ephemeris/broadcast_records.hpp"

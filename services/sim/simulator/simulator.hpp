@@ -1,6 +1,5 @@
-// The epoch generator of the urban GNSS scene simulator: vehicles driving a city map, satellites
-// from broadcast ephemerides, ray-traced signal paths, and the observations a receiver would
-// make, with their truth and per-satellite labels. No file I/O (services/sim/output writes runs).
+// The urban GNSS scene simulator's epoch generator: vehicles on a map, broadcast satellites, traced
+// paths, and per epoch each receiver's observations with truth and labels (no file I/O here).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,5 @@
-// Whether the navigation data suit the place and time of a run: satellites above the scene's
-// horizon with a valid record, and those the file knows but holds no valid record for then
-// (a station's file holds only what that station saw).
+// Whether the navigation data suit the run's place and time: satellites above the horizon with valid
+// records, and those the file knows but has no valid record for then (a station's file holds few).
 #pragma once
 
 #include <cstdint>
