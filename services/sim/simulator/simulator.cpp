@@ -234,9 +234,12 @@ void Simulator::Impl::simulate_vehicle(std::size_t vi, const gnss::GpsTime& t, V
     if (options.multipath) lab.multipath_m = dll_multipath_error_chips(copy_span, d) * chip_m;
     // DLL noise: AR(1) with the loop's correlation time 1 / (4 B_L), scaled by this epoch's sigma.
     const double phi = std::exp(-dt_s * 4.0 * options.dll.loop_bandwidth_hz);
-    const bool same_path = was_tracked && ch.cls == lab.cls &&
-                           (lab.cls != SignalClass::nlos ||
-                            (ch.path_facade == tr.paths[0].facade[0] && ch.path_reflections == ref_bounces));
+    // The tracked path: the direct one (LOS and MULTIPATH alike), or one reflected path (NLOS).
+    const bool direct_now = lab.cls != SignalClass::nlos;
+    const bool direct_before = ch.cls != SignalClass::nlos;
+    const bool same_path =
+        was_tracked && direct_now == direct_before &&
+        (direct_now || (ch.path_facade == tr.paths[0].facade[0] && ch.path_reflections == ref_bounces));
     if (options.noise) {
       const double w = veh.noise_rng.normal();
       ch.code_noise_z = was_tracked ? phi * ch.code_noise_z + std::sqrt(1.0 - phi * phi) * w : w;
