@@ -36,7 +36,8 @@ std::string scenario_json(const ScenarioInfo& info, const Simulator& sim, const 
                    {"carrier", o.carrier}};
   j["ray_tracer"] = {{"max_bounces", info.tracer.max_bounces},
                      {"max_reflection_distance_m", info.tracer.max_reflection_distance_m},
-                     {"grid_cell_m", info.tracer.grid_cell_m}};
+                     {"grid_cell_m", info.tracer.grid_cell_m},
+                     {"orientation_tolerance_deg", info.tracer.orientation_tolerance_rad * gnss::kRadToDeg}};
   j["signal_strength"] = {{"cn0_zenith_dbhz", o.strength.cn0_zenith_dbhz},
                           {"cn0_horizon_dbhz", o.strength.cn0_horizon_dbhz},
                           {"reflection_loss_db", o.strength.reflection_loss_db},
