@@ -44,6 +44,7 @@ struct SimArgs {
   double elmask_deg = 0.0;
   int max_bounces = 3;
   double reflection_loss_db = 7.0;
+  double polarization_loss_db = 0.0;
   double correlator_spacing = 0.5;
   double cn0_zenith_dbhz = 47.0, cn0_horizon_dbhz = 32.0, tracking_threshold_dbhz = 20.0;
   bool no_noise = false, no_atmosphere = false, no_multipath = false, no_clock = false, no_carrier = false;
@@ -163,6 +164,7 @@ int run_sim(const SimArgs& a) {
   if (!(a.correlator_spacing > 0.0 && a.correlator_spacing <= 1.0))
     throw std::invalid_argument("--correlator-spacing must be in (0, 1] chip");
   if (!(a.reflection_loss_db >= 0.0)) throw std::invalid_argument("--reflection-loss must be >= 0 dB");
+  if (!(a.polarization_loss_db >= 0.0)) throw std::invalid_argument("--polarization-loss must be >= 0 dB");
   if (!(a.cn0_zenith_dbhz >= a.cn0_horizon_dbhz) || !(a.cn0_horizon_dbhz > 0.0) || a.cn0_zenith_dbhz > 70.0)
     throw std::invalid_argument("--cn0-zenith and --cn0-horizon: 0 < horizon <= zenith <= 70 dB-Hz");
   if (!(a.tracking_threshold_dbhz >= 0.0))
@@ -200,6 +202,7 @@ int run_sim(const SimArgs& a) {
   so.receiver_clock = !a.no_clock;
   so.carrier = !a.no_carrier;
   so.strength.reflection_loss_db = a.reflection_loss_db;
+  so.strength.polarization_loss_db = a.polarization_loss_db;
   so.dll.correlator_spacing_chips = a.correlator_spacing;
   so.strength.cn0_zenith_dbhz = a.cn0_zenith_dbhz;
   so.strength.cn0_horizon_dbhz = a.cn0_horizon_dbhz;
@@ -320,6 +323,9 @@ std::function<int()> add_sim_command(CLI::App& app) {
   s->add_option("--max-bounces", args->max_bounces, "Reflections per path at most, 0..3")
       ->capture_default_str();
   s->add_option("--reflection-loss", args->reflection_loss_db, "Signal loss per reflection [dB]")
+      ->capture_default_str();
+  s->add_option("--polarization-loss", args->polarization_loss_db,
+                "Extra loss after an odd number of reflections (LHCP into an RHCP antenna) [dB]")
       ->capture_default_str();
   s->add_option("--correlator-spacing", args->correlator_spacing, "DLL early-late spacing [chips]")
       ->capture_default_str();

@@ -41,6 +41,7 @@ std::string scenario_json(const ScenarioInfo& info, const Simulator& sim, const 
   j["signal_strength"] = {{"cn0_zenith_dbhz", o.strength.cn0_zenith_dbhz},
                           {"cn0_horizon_dbhz", o.strength.cn0_horizon_dbhz},
                           {"reflection_loss_db", o.strength.reflection_loss_db},
+                          {"polarization_loss_db", o.strength.polarization_loss_db},
                           {"fading_sigma_db", o.strength.fading_sigma_db},
                           {"tracking_threshold_dbhz", o.strength.tracking_threshold_dbhz}};
   j["dll"] = {{"correlator_spacing_chips", o.dll.correlator_spacing_chips},

@@ -11,7 +11,8 @@ double direct_cn0_dbhz(const SignalStrengthOptions& o, double elevation_rad) {
 }
 
 double reflection_amplitude(const SignalStrengthOptions& o, int reflections) {
-  return std::pow(10.0, -o.reflection_loss_db * reflections / 20.0);
+  const double pol_db = reflections % 2 == 1 ? o.polarization_loss_db : 0.0;
+  return std::pow(10.0, -(o.reflection_loss_db * reflections + pol_db) / 20.0);
 }
 
 }  // namespace urbantoll::sim
