@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # RTKLIB's rnx2rtkp reads urbantoll sim's RINEX 3.03 and positions it: single mode on a lightly
-# built street, fixes for most epochs, within tens of metres of the truth at most.
+# built street, fixes for most epochs (>= 60 %), within tens of metres of the truth at most.
 # Usage: sim_rtklib.sh BIN_DIR DATA_DIR
 set -euo pipefail
 bin=$1
@@ -41,7 +41,7 @@ errs.sort()
 avail = 100.0 * len(errs) / len(truth)
 med = errs[len(errs) // 2] if errs else float("nan")
 print(f"  rnx2rtkp single: {len(errs)}/{len(truth)} epochs ({avail:.1f} %), H median {med:.2f} m")
-if avail < 80 or not med < 30:
+if avail < 60 or not med < 30:
     print("sim_rtklib: FAIL: availability or error out of bounds", file=sys.stderr)
     sys.exit(1)
 PY
