@@ -7,7 +7,9 @@
 #
 # Env: URBANTOLL_BIN (build/bin/urbantoll), DOMAIN (90, 90-99 only; one server at a time), FLEETS ("50 200"), LIMIT (epochs per vehicle, 200), RUNS (1; 3 gives medians),
 # PACED ("200:100", VEHICLES:SPEED list of paced track runs), PACED_LIMIT (epochs per vehicle in
-# the paced runs, 300), WORKERS (2), SERVE_ARGS (extra `serve` options, e.g. "--take-linger 1"). FLEETS="" runs only the paced cases.
+# the paced runs, 300), WORKERS (2), SERVE_ARGS (extra `serve` options, e.g. "--take-linger 1"),
+# STAGGER (1: paced runs spread the vehicles over the epoch interval, `replay --stagger`; 0: every
+# vehicle's epoch k at once). FLEETS="" runs only the paced cases.
 # Prints one line per run and a table; bounded by LIMIT (default run ~2-3 min on 2 cores).
 # Besides wall-clock rates (which on a shared machine depend on what else runs), the CPU time the
 # server and the replay spent per epoch (user + system, from /proc/PID/stat and getrusage):
@@ -103,9 +105,11 @@ run_once() {
   sleep 0.3
   local srv0 srv1 rep
   srv0=$(cpu_s "$server_pid")
+  local rargs=()
+  [[ $speed != max && ${STAGGER:-1} == 1 ]] && rargs+=(--stagger)
   line=$(/usr/bin/time -f "%U %S" -o "$work/replay.time" "$bin" replay --source "$obs" --nav "$nav" \
     --vehicles "$n" --limit "$lim" --speed "$speed" --domain "$domain" --wait-fixes "$wait_fixes" \
-    2>"$work/replay.err" | tail -1)
+    "${rargs[@]}" 2>"$work/replay.err" | tail -1)
   srv1=$(cpu_s "$server_pid")
   rep=$(awk '{printf "%.3f", $1 + $2}' "$work/replay.time")
   local stages="-"
