@@ -1,13 +1,15 @@
-// Ray tracer throughput on a synthetic city of ~1000 buildings: vehicle-epochs per second
-// (one receiver position, ~15 satellites traced with trace_all), by bounce order.
+// Ray tracer throughput in vehicle-epochs per second (one receiver, 15 satellites, trace_all) by
+// bounce order: synthetic grid cities of 1024 buildings and the London / Berlin OSM extracts.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "sim/raytrace/ray_tracer.hpp"
+#include "tolling/map/osm_import.hpp"
 
 namespace {
 
@@ -27,11 +29,24 @@ struct City {
   std::vector<std::vector<Eigen::Vector3d>> skies;  // kSatellites unit vectors each
 };
 
-// A seeded grid of blocks: each block one building of 25-38 m sides (streets 7-20 m wide),
-// 10-60 m high; jitter_rad rotates each footprint by up to that angle (0: a Manhattan grid).
-City make_city(double jitter_rad) {
+// kSatellites directions uniform on the sky cap above 5 degrees.
+std::vector<Eigen::Vector3d> random_sky(std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Eigen::Vector3d> sky;
+  const double s5 = std::sin(5.0 * std::numbers::pi / 180.0);
+  for (int s = 0; s < kSatellites; ++s) {
+    const double az = 2.0 * std::numbers::pi * unit(rng);
+    const double el = std::asin(s5 + (1.0 - s5) * unit(rng));
+    sky.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  }
+  return sky;
+}
+
+// A seeded grid of blocks: each block one building of side_min-side_max m sides, 10-60 m high;
+// each footprint is rotated by a uniform angle in [-jitter_rad, jitter_rad] (0: a Manhattan grid).
+City make_city(double jitter_rad, double side_min_m = 25.0, double side_max_m = 38.0) {
   std::mt19937 rng(4242);
-  std::uniform_real_distribution<double> side(25.0, 38.0), height(10.0, 60.0), unit(0.0, 1.0);
+  std::uniform_real_distribution<double> side(side_min_m, side_max_m), height(10.0, 60.0), unit(0.0, 1.0);
   City city;
   for (int i = 0; i < kBlocks; ++i)
     for (int j = 0; j < kBlocks; ++j) {
@@ -46,27 +61,41 @@ City make_city(double jitter_rad) {
       b.height_m = height(rng);
       city.buildings.push_back(b);
     }
+  const RayTracer probe(city.buildings, RayTracerOptions{});
   // Receivers along street centre lines (between blocks), away from the city's edge.
-  for (int k = 0; k < kEpochs; ++k) {
+  while (city.receivers.size() < static_cast<std::size_t>(kEpochs)) {
     const double along = (4.0 + 24.0 * unit(rng)) * kBlockM;
     const double across = std::floor(4.0 + 24.0 * unit(rng)) * kBlockM + 2.0 * (unit(rng) - 0.5);
-    city.receivers.push_back(k % 2 == 0 ? Eigen::Vector3d(along, across, 1.5)
-                                        : Eigen::Vector3d(across, along, 1.5));
-    std::vector<Eigen::Vector3d> sky;
-    for (int s = 0; s < kSatellites; ++s) {
-      const double az = 2.0 * std::numbers::pi * unit(rng);
-      const double el =
-          std::asin(std::sin(5.0 * std::numbers::pi / 180.0) +
-                    (1.0 - std::sin(5.0 * std::numbers::pi / 180.0)) * unit(rng));  // uniform on the sky cap
-      sky.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-    }
-    city.skies.push_back(sky);
+    const Eigen::Vector3d rx = city.receivers.size() % 2 == 0 ? Eigen::Vector3d(along, across, 1.5)
+                                                              : Eigen::Vector3d(across, along, 1.5);
+    if (probe.inside_building(rx.head<2>())) continue;
+    city.receivers.push_back(rx);
+    city.skies.push_back(random_sky(rng));
   }
   return city;
 }
 
-void run(benchmark::State& state, double jitter_rad) {
-  const City city = make_city(jitter_rad);  // built outside the timed loop
+// An OSM extract: receivers at random points of the drivable segments (outside footprints).
+City make_osm_city(const std::string& file) {
+  const urbantoll::map::CityMap map = urbantoll::map::load_osm(std::string(URBANTOLL_TEST_DATA) + "/" + file);
+  City city;
+  city.buildings = map.buildings;
+  const RayTracer probe(city.buildings, RayTracerOptions{});
+  std::mt19937 rng(777);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<std::size_t> pick(0, map.segments.size() - 1);
+  while (city.receivers.size() < static_cast<std::size_t>(kEpochs)) {
+    const auto& seg = map.segments[pick(rng)];
+    const Eigen::Vector2d a = map.nodes[seg.from_node].en_m, b = map.nodes[seg.to_node].en_m;
+    const Eigen::Vector2d p = a + unit(rng) * (b - a);
+    if (probe.inside_building(p)) continue;
+    city.receivers.emplace_back(p.x(), p.y(), 1.5);
+    city.skies.push_back(random_sky(rng));
+  }
+  return city;
+}
+
+void run_city(benchmark::State& state, const City& city) {
   RayTracerOptions options;
   options.max_bounces = static_cast<int>(state.range(0));
   const RayTracer tracer(city.buildings, options);
@@ -89,7 +118,7 @@ void run(benchmark::State& state, double jitter_rad) {
   state.counters["facades"] = static_cast<double>(tracer.facade_count());
 }
 
-void BM_RayTraceManhattan(benchmark::State& state) { run(state, 0.0); }
+void BM_RayTraceManhattan(benchmark::State& state) { run_city(state, make_city(0.0)); }
 
 // The per-epoch part alone: candidate orientations within range, no satellite traced.
 void BM_RayTraceEpochGatherOnly(benchmark::State& state) {
@@ -102,12 +131,28 @@ void BM_RayTraceEpochGatherOnly(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
-void BM_RayTraceJittered2deg(benchmark::State& state) { run(state, 2.0 * std::numbers::pi / 180.0); }
+void BM_RayTraceJittered2deg(benchmark::State& state) {
+  run_city(state, make_city(2.0 * std::numbers::pi / 180.0));
+}
+// Irregular: every footprint at its own angle within +-20 degrees (sides 20-30 m so that
+// neighbours do not overlap): as many orientations as buildings, like OSM footprints.
+void BM_RayTraceIrregular20deg(benchmark::State& state) {
+  run_city(state, make_city(20.0 * std::numbers::pi / 180.0, 20.0, 30.0));
+}
+void BM_RayTraceOsmLondon(benchmark::State& state) {
+  run_city(state, make_osm_city("osm-london-st-georges/st_georges_cycletrack.osm"));
+}
+void BM_RayTraceOsmBerlin(benchmark::State& state) {
+  run_city(state, make_osm_city("osm-berlin-neukoelln/neukolln.osm"));
+}
 
 }  // namespace
 
 BENCHMARK(BM_RayTraceManhattan)->ArgName("max_bounces")->DenseRange(0, 3);
 BENCHMARK(BM_RayTraceEpochGatherOnly);
 BENCHMARK(BM_RayTraceJittered2deg)->ArgName("max_bounces")->DenseRange(0, 3);
+BENCHMARK(BM_RayTraceIrregular20deg)->ArgName("max_bounces")->DenseRange(1, 3);
+BENCHMARK(BM_RayTraceOsmLondon)->ArgName("max_bounces")->DenseRange(1, 3);
+BENCHMARK(BM_RayTraceOsmBerlin)->ArgName("max_bounces")->DenseRange(1, 3);
 
 BENCHMARK_MAIN();

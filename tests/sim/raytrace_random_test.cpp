@@ -294,6 +294,7 @@ RandomStats run_random(const RayTracerOptions& options, bool complete) {
 TEST(RayTracerRandom, ExactOrientationsReportEveryValidPathAndNothingElse) {
   RayTracerOptions options;
   options.orientation_tolerance_rad = 1e-9;
+  options.search = ReflectionSearch::orientations;
   const RandomStats st = run_random(options, true);
   std::printf(
       "random exact: %d cases (%d ambiguous, skipped), %d paths checked (1/2/3 reflections: %d/%d/%d)\n",
@@ -304,9 +305,23 @@ TEST(RayTracerRandom, ExactOrientationsReportEveryValidPathAndNothingElse) {
   EXPECT_GT(st.by_order[3], 3);
 }
 
+TEST(RayTracerRandom, FacadeBeamsReportEveryValidPathAndNothingElse) {
+  RayTracerOptions options;
+  options.search = ReflectionSearch::facade_beams;
+  const RandomStats st = run_random(options, true);
+  std::printf(
+      "random beams: %d cases (%d ambiguous, skipped), %d paths checked (1/2/3 reflections: %d/%d/%d)\n",
+      st.cases, st.ambiguous, st.reported, st.by_order[1], st.by_order[2], st.by_order[3]);
+  EXPECT_LT(st.ambiguous, st.cases / 20);
+  EXPECT_GT(st.by_order[1], 50);
+  EXPECT_GT(st.by_order[2], 10);
+  EXPECT_GT(st.by_order[3], 3);
+}
+
 TEST(RayTracerRandom, MergedOrientationsReportOnlyValidPaths) {
   RayTracerOptions options;
   options.orientation_tolerance_rad = 10.0 * kDeg;  // much coarser than the default
+  options.search = ReflectionSearch::orientations;
   const RandomStats st = run_random(options, false);
   std::printf("random merged 10 deg: %d cases, %d of %d valid paths reported\n", st.cases, st.reported,
               st.valid);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "sim/raytrace/beam_search.hpp"
 #include "sim/raytrace/facade_grid.hpp"
 #include "sim/raytrace/facades.hpp"
 #include "sim/raytrace/ray_march.hpp"
@@ -15,19 +16,33 @@ namespace urbantoll::sim {
 using raytrace::EpochCandidates;
 using raytrace::SceneView;
 
+namespace {
+// automatic: the orientation tree costs ~K^bounces for K orientations near the receiver; with
+// this many classes or fewer in the whole scene it beats the facade beams (docs/sim-raytrace.md).
+constexpr std::size_t kMaxClassesForOrientationTree = 8;
+}  // namespace
+
 struct RayTracer::Impl {
   RayTracerOptions options;
   std::vector<map::Building> buildings;  // footprints, for inside_building
   std::vector<raytrace::Facade> facades;
   raytrace::OrientationClasses classes;
   raytrace::FacadeGrid grid;
+  raytrace::FacadeGraph graph;  // built for the facade beams only
+  ReflectionSearch search = ReflectionSearch::orientations;
 
   SceneView view() const {
-    return SceneView{grid, facades, classes, options.max_reflection_distance_m,
-                     std::clamp(options.max_bounces, 0, 3)};
+    return SceneView{grid,
+                     facades,
+                     classes,
+                     options.max_reflection_distance_m,
+                     std::clamp(options.max_bounces, 0, 3),
+                     search == ReflectionSearch::facade_beams ? &graph : nullptr};
   }
 
-  TraceResult trace_one(const EpochCandidates& cand, const Eigen::Vector3d& to_sat) const {
+  // LOS only, or LOS and the orientation tree's reflections when cand is given.
+  TraceResult trace_one(const EpochCandidates* cand_or_null, const Eigen::Vector3d& rx_enu_m,
+                        const Eigen::Vector3d& to_sat) const {
     TraceResult result;
     const double horizontal = to_sat.head<2>().norm();
     const double norm = to_sat.norm();
@@ -40,14 +55,27 @@ struct RayTracer::Impl {
     const double tan_el = to_sat.z() / horizontal;
     const double cos_el = horizontal / norm;
     raytrace::Ray2 ray;
-    ray.origin = cand.rx_en_m;
+    ray.origin = rx_enu_m.head<2>();
     ray.dir = u_h;
-    ray.z0_m = cand.rx_up_m;
+    ray.z0_m = rx_enu_m.z();
     ray.tan_el = tan_el;
     result.los =
         raytrace::first_hit(grid, facades, ray, std::numeric_limits<double>::infinity(), -1).facade < 0;
-    raytrace::trace_reflections(view(), cand, u_h, cos_el, tan_el, result);
+    if (cand_or_null != nullptr)
+      raytrace::trace_reflections(view(), *cand_or_null, u_h, cos_el, tan_el, result);
     return result;
+  }
+
+  void trace_all(const Eigen::Vector3d& rx_enu_m, std::span<const Eigen::Vector3d> to_sat,
+                 std::span<TraceResult> out) const {
+    if (search == ReflectionSearch::facade_beams) {
+      for (std::size_t i = 0; i < to_sat.size(); ++i) out[i] = trace_one(nullptr, rx_enu_m, to_sat[i]);
+      raytrace::trace_reflections_beams(view(), rx_enu_m, to_sat, out);
+      return;
+    }
+    EpochCandidates cand;
+    raytrace::gather_candidates(view(), rx_enu_m, cand);
+    for (std::size_t i = 0; i < to_sat.size(); ++i) out[i] = trace_one(&cand, rx_enu_m, to_sat[i]);
   }
 };
 
@@ -62,6 +90,13 @@ RayTracer::RayTracer(const std::vector<map::Building>& buildings, RayTracerOptio
   impl_->facades = raytrace::extract_facades(buildings);
   impl_->classes = raytrace::classify_orientations(impl_->facades, options.orientation_tolerance_rad);
   impl_->grid = raytrace::build_facade_grid(impl_->facades, buildings, options.grid_cell_m);
+  impl_->search = options.search;
+  if (impl_->search == ReflectionSearch::automatic)
+    impl_->search = impl_->classes.normal.size() <= kMaxClassesForOrientationTree
+                        ? ReflectionSearch::orientations
+                        : ReflectionSearch::facade_beams;
+  if (impl_->search == ReflectionSearch::facade_beams && options.max_bounces >= 2)
+    impl_->graph = raytrace::build_facade_graph(impl_->facades, 2.0 * options.max_reflection_distance_m);
 }
 
 RayTracer::~RayTracer() = default;
@@ -69,18 +104,18 @@ RayTracer::RayTracer(RayTracer&&) noexcept = default;
 RayTracer& RayTracer::operator=(RayTracer&&) noexcept = default;
 
 TraceResult RayTracer::trace(const Eigen::Vector3d& rx_enu_m, const Eigen::Vector3d& to_sat) const {
-  EpochCandidates cand;
-  raytrace::gather_candidates(impl_->view(), rx_enu_m, cand);
-  return impl_->trace_one(cand, to_sat);
+  TraceResult result;
+  impl_->trace_all(rx_enu_m, std::span(&to_sat, 1), std::span(&result, 1));
+  return result;
 }
 
 void RayTracer::trace_all(const Eigen::Vector3d& rx_enu_m, std::span<const Eigen::Vector3d> to_sat,
                           std::span<TraceResult> out) const {
   if (out.size() < to_sat.size()) throw std::invalid_argument("ray tracer: output span too short");
-  EpochCandidates cand;
-  raytrace::gather_candidates(impl_->view(), rx_enu_m, cand);
-  for (std::size_t i = 0; i < to_sat.size(); ++i) out[i] = impl_->trace_one(cand, to_sat[i]);
+  impl_->trace_all(rx_enu_m, to_sat, out);
 }
+
+ReflectionSearch RayTracer::search() const { return impl_->search; }
 
 bool RayTracer::inside_building(const Eigen::Vector2d& en_m) const {
   const auto& g = impl_->grid;

@@ -28,6 +28,13 @@ struct TraceResult {
   std::array<ReflectedPath, kMaxPaths> paths{};
 };
 
+/// How reflections are searched (both report only exact, validated paths; docs/sim-raytrace.md).
+enum class ReflectionSearch {
+  automatic,     // orientations when the scene has few orientation classes, else facade_beams
+  orientations,  // tree over wall orientations: fast on grid cities, ~K^bounces on irregular ones
+  facade_beams,  // beams from the receiver's images through clipped facades, per epoch
+};
+
 struct RayTracerOptions {
   int max_bounces = 3;  // clamped to 0..3
   // Reflection points farther than this (horizontally) from the receiver are ignored.
@@ -38,6 +45,7 @@ struct RayTracerOptions {
   // Paths are always exact (checked by the image method); merged orientations may miss some
   // (see docs/sim-raytrace.md). 0 (or ~1e-9) makes the search complete.
   double orientation_tolerance_rad = 0.035;  // 2 degrees
+  ReflectionSearch search = ReflectionSearch::automatic;
 };
 
 /// Geometry of one facade (a footprint edge extruded from up = 0 to height_m); facades are
@@ -69,6 +77,9 @@ class RayTracer {
   bool inside_building(const Eigen::Vector2d& en_m) const;
 
   std::size_t facade_count() const;
+
+  /// The search trace and trace_all use (automatic resolved for this scene).
+  ReflectionSearch search() const;
 
   /// The facade that ReflectedPath::facade indices refer to (throws std::out_of_range).
   FacadeInfo facade(std::size_t index) const;

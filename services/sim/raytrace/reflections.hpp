@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/raytrace/facade_graph.hpp"
 #include "sim/raytrace/facade_grid.hpp"
 #include "sim/raytrace/facades.hpp"
 #include "sim/raytrace/ray_tracer.hpp"
@@ -24,6 +25,7 @@ struct SceneView {
   const OrientationClasses& classes;
   double max_reflection_distance_m;
   int max_bounces;
+  const FacadeGraph* graph;  // for the facade beams (nullptr: every facade near the receiver)
 };
 
 /// One orientation present near the receiver; index 0 of the flags is the class normal's side
