@@ -143,6 +143,7 @@ void to_dds(const gnss::KeplerEphemeris& e, dds::BroadcastEphemeris& out) {
   out.system(static_cast<std::uint8_t>(e.sat.system));
   out.prn(e.sat.prn);
   out.issue_of_data(static_cast<std::uint32_t>(e.iode));
+  out.reference_time_s(static_cast<std::uint32_t>(std::llround(gps_seconds(e.toe))));
   out.glonass(false);
   out.week(e.week);
   out.toc_gps_s(gps_seconds(e.toc));
@@ -183,6 +184,7 @@ void to_dds(const gnss::GlonassEphemeris& e, dds::BroadcastEphemeris& out) {
   out.glonass(true);
   const double toe = gps_seconds(e.toe);
   out.issue_of_data(static_cast<std::uint32_t>(std::fmod(toe, 86400.0)));
+  out.reference_time_s(static_cast<std::uint32_t>(std::llround(toe)));
   out.toc_gps_s(toe);
   out.toe_gps_s(toe);
   out.frame_time_s(e.frame_time_s);

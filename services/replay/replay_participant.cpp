@@ -28,8 +28,11 @@ eprosima::fastrtps::Duration_t duration(double s) {
 }
 
 /// Epochs: reliable, keep-all with a bounded writer queue (write() blocks instead of dropping),
-/// transient-local offered so that a reader asking for either durability matches. The queue holds
-/// about kEpochQueue samples in all, split over the vehicles (instances).
+/// volatile: an epoch is freed as soon as every reader acknowledged it. (Transient-local kept the
+/// acknowledged epochs until their instance's slots were reused, which left the history full of
+/// holes: every periodic heartbeat then built a GAP over the whole sequence range, O(history),
+/// and tearing the writer down took minutes at 100 % CPU.) The queue holds about kEpochQueue
+/// samples in all, split over the vehicles (instances).
 constexpr std::int32_t kEpochQueue = 10000;
 
 fdds::DataWriterQos epoch_writer_qos(const fdds::Publisher& pub, std::size_t vehicles) {
@@ -38,7 +41,7 @@ fdds::DataWriterQos epoch_writer_qos(const fdds::Publisher& pub, std::size_t veh
   q.reliability().max_blocking_time = duration(10.0);
   q.reliable_writer_qos().times.heartbeatPeriod = duration(0.1);  // acknowledgments within 0.1 s, not 3 s
   q.data_sharing().off();
-  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   const auto instances = static_cast<std::int32_t>(std::clamp<std::size_t>(vehicles + 16, 1, 1000000));
   const std::int32_t per_instance = std::max<std::int32_t>(4, kEpochQueue / instances);

@@ -64,8 +64,12 @@ for name in urbantoll_epochs_received_total urbantoll_fixes_published_total; do
   v=$(counter $name)
   [ "${v:-0}" -eq "$epochs" ] && ok "/metrics $name $v" || bad "/metrics $name ${v:-missing}, want $epochs"
 done
+# Every ephemeris record the replay published reached the server (records that share an issue
+# of data but not a toe were once replaced in the writer before delivery: 456 of 559 arrived).
 v=$(counter urbantoll_ephemerides_total)
-[ "${v:-0}" -gt 0 ] && ok "/metrics urbantoll_ephemerides_total $v" || bad "/metrics urbantoll_ephemerides_total ${v:-missing}"
+sent=$(sed -n 's/^replay: published \([0-9]*\) ephemerides.*/\1/p' "$work/replay.err")
+[ -n "$sent" ] && [ "${v:-0}" -eq "$sent" ] && ok "/metrics urbantoll_ephemerides_total $v of $sent published" ||
+  bad "/metrics urbantoll_ephemerides_total ${v:-missing}, replay published ${sent:-?}"
 
 stop_bounded "$server_pid" || bad "server did not stop cleanly on SIGTERM"  # flushes the store
 server_pid=""
