@@ -126,7 +126,7 @@ run_once() {
     p50=-
     p99=-
   else
-    rate=$(json "$line" epochs_per_s)
+    rate=$(json "$line" fixes_per_s)  # end to end: fixes back per second
     lost=$(json "$line" lost)
     p50=$(json "$line" latency_p50_ms)
     p99=$(json "$line" latency_p99_ms)

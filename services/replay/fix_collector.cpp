@@ -35,6 +35,7 @@ void FixCollector::on_data_available(fdds::DataReader* reader) {
         if (!infos[i].valid_data) continue;
         const dds::PositionFix& fix = data[i];
         ++received_;
+        last_arrival_s_ = now;
         if (fix.epoch_sent_time_s() > 0.0 && std::isfinite(fix.epoch_sent_time_s()))
           latencies_ms_.push_back((now - fix.epoch_sent_time_s()) * 1e3);
         std::string id = fix.vehicle_id().to_string();
@@ -56,6 +57,11 @@ std::size_t FixCollector::wait_for(std::size_t count, double timeout_s) {
 std::size_t FixCollector::received() const {
   std::lock_guard lock(mutex_);
   return received_;
+}
+
+double FixCollector::last_arrival_s() const {
+  std::lock_guard lock(mutex_);
+  return last_arrival_s_;
 }
 
 std::map<std::string, std::size_t> FixCollector::per_vehicle() const {

@@ -28,6 +28,8 @@ class FixCollector : public eprosima::fastdds::dds::DataReaderListener {
   /// Blocks until `count` fixes were received or timeout_s passed; the number received.
   std::size_t wait_for(std::size_t count, double timeout_s);
   std::size_t received() const;
+  /// Wall-clock time (wall_time_s) at which the last fix arrived, 0 before any.
+  double last_arrival_s() const;
   std::map<std::string, std::size_t> per_vehicle() const;
   /// Latency percentile in milliseconds (q in [0, 1]); 0 without samples.
   double latency_ms(double q) const;
@@ -40,6 +42,7 @@ class FixCollector : public eprosima::fastdds::dds::DataReaderListener {
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::size_t received_ = 0;
+  double last_arrival_s_ = 0.0;
   std::map<std::string, std::size_t> per_vehicle_;
   std::vector<double> latencies_ms_;
   std::vector<dds::PositionFix> kept_;

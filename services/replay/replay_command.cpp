@@ -140,6 +140,7 @@ int run_replay(const ReplayArgs& a) {
   replay::EpochMerge::Item item{};
   double first_time = 0.0;
   const auto start = std::chrono::steady_clock::now();
+  const double start_wall_s = replay::wall_time_s();
   while (merge.next(item)) {
     if (published == 0) first_time = item.time_s;
     if (speed > 0.0) {
@@ -185,6 +186,10 @@ int run_replay(const ReplayArgs& a) {
   const std::size_t received = collector.received();
   const std::size_t lost = received >= published ? 0 : published - received;
   if (!a.out.empty()) collector.write_csv(a.out);
+  // End to end: fixes back per second, from the first epoch published to the last fix received.
+  const double fix_span_s = collector.last_arrival_s() - start_wall_s;
+  const double fixes_per_s =
+      received > 0 && fix_span_s > 0.0 ? static_cast<double>(received) / fix_span_s : 0.0;
   const double p50 = collector.latency_ms(0.50);
   const double p99 = collector.latency_ms(0.99);
   std::printf("replay: fixes received %zu of %zu (lost %zu); latency epoch -> fix p50 %.2f ms, p99 %.2f ms\n",
@@ -199,8 +204,8 @@ int run_replay(const ReplayArgs& a) {
   if (!a.out.empty()) std::printf("replay: fixes written to %s\n", a.out.c_str());
   std::printf(
       "{\"vehicles\":%zu,\"published\":%zu,\"fixes_received\":%zu,\"lost\":%zu,\"epochs_per_s\":%.1f,"
-      "\"latency_p50_ms\":%.3f,\"latency_p99_ms\":%.3f}\n",
-      vehicles.size(), published + injected, received, lost, rate, p50, p99);
+      "\"latency_p50_ms\":%.3f,\"latency_p99_ms\":%.3f,\"fixes_per_s\":%.1f}\n",
+      vehicles.size(), published + injected, received, lost, rate, p50, p99, fixes_per_s);
   return 0;
 }
 
