@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bitset>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -60,6 +61,9 @@ struct Search {
   double tan_el_min = 0.0;
   int n_near = 0;
   std::array<std::int32_t, kMaxBeamFacades> near{};
+  // near as a set (facade ids below kNearSetSize; larger scenes test the range instead).
+  static constexpr std::size_t kNearSetSize = 65536;
+  std::bitset<kNearSetSize> is_near;
   int n_sat = 0;
   std::array<SatelliteState, kBeamBatch> sat{};
   std::array<std::size_t, kBeamBatch> sat_index{};
@@ -97,6 +101,7 @@ void gather_near(Search& s) {
           continue;
         }
         s.near[static_cast<std::size_t>(s.n_near++)] = id;
+        if (static_cast<std::size_t>(id) < Search::kNearSetSize) s.is_near.set(static_cast<std::size_t>(id));
       }
     }
 }
@@ -202,8 +207,13 @@ void expand(Search& s, int depth) {
   }
   const Wedge* parent = &s.level[static_cast<std::size_t>(depth - 1)];
   if (s.scene.graph != nullptr) {
-    for (const std::int32_t id : s.scene.graph->after(parent->facade))
-      if (s.scene.facades[static_cast<std::size_t>(id)].height_m > s.rx_up_m) visit(s, depth, parent, id);
+    const bool use_set = s.scene.facades.size() <= Search::kNearSetSize && s.stats.dropped_facades == 0;
+    for (const std::int32_t id : s.scene.graph->after(parent->facade)) {
+      if (use_set ? !s.is_near.test(static_cast<std::size_t>(id))
+                  : s.scene.facades[static_cast<std::size_t>(id)].height_m <= s.rx_up_m)
+        continue;
+      visit(s, depth, parent, id);
+    }
     return;
   }
   for (int k = 0; k < s.n_near; ++k) {
