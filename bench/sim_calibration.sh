@@ -66,7 +66,7 @@ position() {
   "$bin/urbantoll" solve --obs "$1" --nav "$nav" --mode spp --out "$work/$4.fix.csv" \
     --residuals "$work/$4.res.csv" --quiet
   rnx2rtkp -k "$work/gc.conf" -o "$work/$4.pos" "$1" "$hk/hksc1180.19n" "$hk/hksc1180.19b" \
-    >/dev/null 2>&1
+    >/dev/null 2>"$work/$4.rtk.err" || { tail -c 300 "$work/$4.rtk.err" >&2; exit 1; }
   printf '%s\t%s\t%s\t%s\n' "$4" "$2" "$3" "${5:-}" >>"$work/runs.tsv"
 }
 
@@ -83,7 +83,7 @@ for seed in $seeds; do
     dir=$work/s$seed-$env
     "$bin/urbantoll" sim --scene "$scene" --nav "$nav" --origin "$origin" --start "$start" \
       --duration "$duration" --vehicles "$n" --rate 1 --seed "$seed" --out "$dir" --quiet \
-      "${sim_opts[@]}" 2>/dev/null
+      "${sim_opts[@]}" 2>"$dir.err" || { cat "$dir.err" >&2; exit 1; }
     for ((v = 1; v <= n; ++v)); do
       id=$(printf 'sim-%04d' "$v")
       position "$dir/$id.obs" csv "$dir/$id.truth.csv" "s$seed-$env-$id" "$seed $dir/labels.csv $id"
