@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # urbantoll sim on an OpenStreetMap city (the London St George's extract, ODbL): segment ids
 # "<osm_way_id>:<k>" in the truth, the map written back as GeoJSON, the output positioned by
-# urbantoll solve. One bounce (3 bounces are slow on OSM facades, docs/sim.md).
+# urbantoll solve. Three bounces (facade beams, docs/sim-raytrace.md).
 # Usage: sim_city.sh BIN_DIR DATA_DIR
 set -euo pipefail
 bin=$1
@@ -11,7 +11,7 @@ trap 'rm -rf "$work"' EXIT
 nav=$data/rtklib-static-2005/brdc1820.10n
 osm=$data/osm-london-st-georges/st_georges_cycletrack.osm
 fail() { echo "sim_city: FAIL: $*" >&2; exit 1; }
-"$bin/urbantoll" sim --city "$osm" --nav "$nav" --duration 60 --vehicles 2 --rate 2 --seed 4 --max-bounces 1 \
+"$bin/urbantoll" sim --city "$osm" --nav "$nav" --duration 60 --vehicles 2 --rate 2 --seed 4 --max-bounces 3 \
   --out "$work" --quiet
 python3 - "$work" <<'PY' || exit 1
 import csv, json, sys
