@@ -7,7 +7,7 @@
 #
 # Env: URBANTOLL_BIN (build/bin/urbantoll), DOMAIN (90, 90-99 only; one server at a time), FLEETS ("50 200"), LIMIT (epochs per vehicle, 200), RUNS (1; 3 gives medians),
 # PACED ("200:100", VEHICLES:SPEED list of paced track runs), PACED_LIMIT (epochs per vehicle in
-# the paced runs, 300), WORKERS (2), SERVE_ARGS (extra `serve` options, e.g. "--take-linger 1"),
+# the paced runs, 300), WORKERS (2), SERVE_ARGS (extra `serve` options, e.g. "--workers 1"),
 # STAGGER (1: paced runs spread the vehicles over the epoch interval, `replay --stagger`; 0: every
 # vehicle's epoch k at once). FLEETS="" runs only the paced cases.
 # Prints one line per run and a table; bounded by LIMIT (default run ~2-3 min on 2 cores).

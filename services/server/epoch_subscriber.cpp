@@ -8,8 +8,8 @@ namespace urbantoll::server {
 namespace fdds = eprosima::fastdds::dds;
 
 EpochSubscriber::EpochSubscriber(fdds::DataReader* reader, ShardPool& pool, ServerMetrics& metrics,
-                                 bool null_sink, std::chrono::microseconds linger)
-    : reader_(reader), pool_(pool), metrics_(metrics), null_sink_(null_sink), linger_(linger) {
+                                 bool null_sink)
+    : reader_(reader), pool_(pool), metrics_(metrics), null_sink_(null_sink) {
   reader_->set_listener(&signal_, fdds::StatusMask::data_available());
   thread_ = std::thread([this] { run(); });
 }
@@ -34,7 +34,6 @@ void EpochSubscriber::run() {
   fdds::SampleInfoSeq infos;
   while (!stopping_.load()) {
     signal_.wait_for(std::chrono::milliseconds(200));
-    if (linger_.count() > 0) std::this_thread::sleep_for(linger_);  // let a batch gather
     while (!stopping_.load()) {
       if (reader_->take(data, infos, 512) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) break;
       const auto taken = std::chrono::steady_clock::now();

@@ -1,6 +1,6 @@
 // Takes GnssEpoch samples on its own thread (woken by the data-available listener, no work in
 // Fast DDS threads) and hands them to the shard pool; waits when a shard queue is full, which
-// lets the reliable DDS history absorb the stall. Lingers briefly after a wake-up to take batches.
+// lets the reliable DDS history absorb the stall.
 #pragma once
 
 #include <atomic>
@@ -18,10 +18,8 @@ namespace urbantoll::server {
 class EpochSubscriber {
  public:
   /// null_sink: take and count the samples only (bench/e2e_throughput.sh), the pool is unused.
-  /// linger: after a wake-up, wait this long before taking, so that one wake-up takes a batch
-  /// (adds at most `linger` latency; 0 = take at once).
   EpochSubscriber(eprosima::fastdds::dds::DataReader* reader, ShardPool& pool, ServerMetrics& metrics,
-                  bool null_sink = false, std::chrono::microseconds linger = std::chrono::microseconds(0));
+                  bool null_sink = false);
   ~EpochSubscriber();  // stop()
   EpochSubscriber(const EpochSubscriber&) = delete;
   EpochSubscriber& operator=(const EpochSubscriber&) = delete;
@@ -37,7 +35,6 @@ class EpochSubscriber {
   ShardPool& pool_;
   ServerMetrics& metrics_;
   bool null_sink_;
-  std::chrono::microseconds linger_;
   std::atomic<std::int64_t> first_ns_{0}, last_ns_{0};  // steady clock, valid samples
   DataSignal signal_;
   std::atomic<bool> stopping_{false};

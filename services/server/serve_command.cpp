@@ -120,9 +120,7 @@ int run_serve(const ServerConfig& cfg) {
   };
   server::ShardPool pool(std::move(handlers), cfg.queue_capacity, std::move(ticks));
   server::EphemerisSubscriber eph_subscriber(dds.ephemeris_reader(), dds.ionosphere_reader(), book, metrics);
-  server::EpochSubscriber epoch_subscriber(
-      dds.epoch_reader(), pool, metrics, cfg.null_sink,
-      std::chrono::microseconds(static_cast<std::int64_t>(cfg.take_linger_ms * 1000.0)));
+  server::EpochSubscriber epoch_subscriber(dds.epoch_reader(), pool, metrics, cfg.null_sink);
   if (cfg.null_sink) spdlog::warn("serve: --null-sink: epochs are only counted (no fixes, no store)");
 
   std::unique_ptr<server::MetricsServer> http;
@@ -208,7 +206,7 @@ std::function<int()> add_serve_command(CLI::App& app) {
     std::string config;
     std::string nav;
     CLI::Option *domain, *db, *workers, *metrics_port, *nav_opt, *mode, *profile, *duration, *allow_list,
-        *idle_timeout, *take_linger;
+        *idle_timeout;
   };
   auto p = std::make_shared<Parsed>();
   CLI::App* s = app.add_subcommand("serve", "Run the DDS positioning server");
@@ -235,9 +233,6 @@ std::function<int()> add_serve_command(CLI::App& app) {
   p->idle_timeout =
       s->add_option("--idle-timeout", f.idle_timeout_s, "Evict vehicles silent this many seconds (0 = never)")
           ->capture_default_str();
-  p->take_linger = s->add_option("--take-linger", f.take_linger_ms,
-                                 "Epoch reader: ms to wait after a wake-up so one wake-up takes a batch")
-                       ->capture_default_str();
   // Hidden (bench/e2e_throughput.sh): same reader and QoS, epochs only counted.
   s->add_flag("--null-sink", p->flags.null_sink, "")->group("");
   return [p] {
@@ -254,7 +249,6 @@ std::function<int()> add_serve_command(CLI::App& app) {
     if (p->duration->count()) cfg.duration_s = given.duration_s;
     if (p->allow_list->count()) cfg.allow_list = given.allow_list;
     if (p->idle_timeout->count()) cfg.idle_timeout_s = given.idle_timeout_s;
-    if (p->take_linger->count()) cfg.take_linger_ms = given.take_linger_ms;
     cfg.null_sink = given.null_sink;
     return run_serve(cfg);
   };

@@ -42,8 +42,6 @@ void load_json_config(const std::string& path, ServerConfig& cfg) {
         cfg.allow_list = value.get<std::string>();
       } else if (key == "idle-timeout" || key == "idle_timeout") {
         cfg.idle_timeout_s = value.get<double>();
-      } else if (key == "take-linger" || key == "take_linger") {
-        cfg.take_linger_ms = value.get<double>();
       } else {
         throw std::runtime_error("unknown key \"" + key + "\"");
       }
@@ -64,8 +62,6 @@ void validate(const ServerConfig& cfg) {
   if (cfg.queue_capacity < 1) throw std::invalid_argument("queue-capacity must be >= 1");
   if (!(cfg.time_window_s > 0)) throw std::invalid_argument("time-window must be > 0");
   if (!(cfg.idle_timeout_s >= 0)) throw std::invalid_argument("idle-timeout must be >= 0");
-  if (!(cfg.take_linger_ms >= 0 && cfg.take_linger_ms <= 100))
-    throw std::invalid_argument("take-linger must be in [0, 100] ms");
   (void)gnss::solve_mode_from_string(cfg.mode);  // throws for an unknown mode
   if (cfg.db.empty()) throw std::invalid_argument("db must not be empty");
 }

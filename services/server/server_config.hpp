@@ -23,7 +23,6 @@ struct ServerConfig {
   double time_window_s = 86400.0;      // epochs farther than this from the newest are rejected
   std::string allow_list;              // file of admitted vehicle ids, empty = admit every valid id
   double idle_timeout_s = 600.0;       // evict vehicles silent this long (0 = never)
-  double take_linger_ms = 0.0;         // epoch reader: wait this long after a wake-up, take a batch
   bool null_sink = false;              // hidden --null-sink: take and count epochs only (bench)
 };
 
