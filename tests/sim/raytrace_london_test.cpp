@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "raytrace_brute_force.hpp"
@@ -148,6 +149,55 @@ TEST(RayTracerLondon, ReportedPathsValidAndShortestNlosPathFound) {
   EXPECT_GT(nlos_with_path, 100);
   EXPECT_GE(found2, nlos_with_path * 95 / 100);
   EXPECT_GE(found3, nlos_with_path * 95 / 100);
+}
+
+TEST(RayTracerLondon, AutomaticSearchAndConcurrentBeamsAgreeWithSerial) {
+  const map::CityMap city =
+      map::load_osm(std::string(URBANTOLL_TEST_DATA) + "/osm-london-st-georges/st_georges_cycletrack.osm");
+  const RayTracer tracer(city.buildings);
+  EXPECT_EQ(tracer.search(), ReflectionSearch::facade_beams);  // OSM: many orientation classes
+  const RayTracer grid(
+      {raytrace_test::box_building(0, 0, 30, 30, 20), raytrace_test::box_building(45, 0, 80, 30, 25)});
+  EXPECT_EQ(grid.search(), ReflectionSearch::orientations);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), az(0.0, 2.0 * std::numbers::pi), el(5.0, 80.0);
+  std::uniform_int_distribution<std::size_t> pick(0, city.segments.size() - 1);
+  std::vector<Eigen::Vector3d> rx;
+  std::vector<std::vector<Eigen::Vector3d>> sky;
+  while (rx.size() < 64) {
+    const auto& seg = city.segments[pick(rng)];
+    const Eigen::Vector2d p = city.nodes[seg.from_node].en_m +
+                              unit(rng) * (city.nodes[seg.to_node].en_m - city.nodes[seg.from_node].en_m);
+    if (tracer.inside_building(p)) continue;
+    rx.emplace_back(p.x(), p.y(), 1.5);
+    sky.emplace_back();
+    for (int k = 0; k < 12; ++k) sky.back().push_back(raytrace_test::sat_dir(az(rng), el(rng) * kDeg));
+  }
+  auto run = [&](std::size_t i0, std::size_t step, std::vector<std::vector<TraceResult>>& out) {
+    for (std::size_t i = i0; i < rx.size(); i += step) tracer.trace_all(rx[i], sky[i], out[i]);
+  };
+  std::vector<std::vector<TraceResult>> serial(rx.size(), std::vector<TraceResult>(12)), parallel = serial;
+  run(0, 1, serial);
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < 4; ++t) threads.emplace_back([&, t] { run(t, 4, parallel); });
+  for (auto& th : threads) th.join();
+  int paths = 0;
+  for (std::size_t i = 0; i < rx.size(); ++i)
+    for (std::size_t k = 0; k < 12; ++k) {
+      const TraceResult& a = serial[i][k];
+      const TraceResult& b = parallel[i][k];
+      ASSERT_EQ(a.los, b.los);
+      ASSERT_EQ(a.n_paths, b.n_paths);
+      for (int j = 0; j < a.n_paths; ++j) {
+        EXPECT_EQ(a.paths[static_cast<std::size_t>(j)].facade, b.paths[static_cast<std::size_t>(j)].facade);
+        EXPECT_EQ(a.paths[static_cast<std::size_t>(j)].extra_m, b.paths[static_cast<std::size_t>(j)].extra_m);
+      }
+      // trace_all agrees with trace.
+      const TraceResult c = tracer.trace(rx[i], sky[i][k]);
+      ASSERT_EQ(c.n_paths, a.n_paths);
+      paths += a.n_paths;
+    }
+  EXPECT_GT(paths, 50);
 }
 
 }  // namespace
