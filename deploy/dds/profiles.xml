@@ -119,17 +119,19 @@
     <!-- For publishers: epochs reliable keep-all with a bounded queue (write() blocks instead of
          dropping), ephemerides and ionosphere transient-local. allocated_samples = max_samples:
          Fast DDS 2.9 grows a matched reader's change list one element at a time beyond
-         allocated_samples (a copy of the list per write while the reader lags). -->
+         allocated_samples (a copy of the list per write while the reader lags). Few samples in
+         flight per vehicle and a 5 ms heartbeat: the reliable protocol's cost grows with the
+         samples in flight (urbantoll replay: 500 in all, at least 4 per vehicle). -->
     <data_writer profile_name="urbantoll_epoch_writer">
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>200000</max_samples>
+          <max_samples>400000</max_samples>
           <max_instances>100000</max_instances>
-          <max_samples_per_instance>2</max_samples_per_instance>
-          <allocated_samples>200000</allocated_samples>
+          <max_samples_per_instance>4</max_samples_per_instance>
+          <allocated_samples>400000</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -140,6 +142,12 @@
           </max_blocking_time>
         </reliability>
       </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 

@@ -32,14 +32,21 @@ eprosima::fastrtps::Duration_t duration(double s) {
 /// acknowledged epochs until their instance's slots were reused, which left the history full of
 /// holes: every periodic heartbeat then built a GAP over the whole sequence range, O(history),
 /// and tearing the writer down took minutes at 100 % CPU.) The queue holds about kEpochQueue
-/// samples in all, split over the vehicles (instances).
-constexpr std::int32_t kEpochQueue = 10000;
+/// samples in all, split over the vehicles (instances), at least 4 per vehicle.
+///
+/// A short queue and a 5 ms heartbeat: the cost of Fast DDS 2.9's reliable protocol grows with
+/// the samples in flight (each heartbeat and acknowledgment walks them, on both sides), so with
+/// 10000 in flight and a 100 ms heartbeat a saturated stream cost the server 450-540 us of CPU
+/// per epoch and carried 2-3k epochs/s; 500 in flight and 5 ms carried 28-37k epochs/s to a null
+/// subscriber at ~30 us per epoch (bench/e2e_throughput.sh, 50 and 200 vehicles).
+constexpr std::int32_t kEpochQueue = 500;
+constexpr double kEpochHeartbeat_s = 0.005;
 
 fdds::DataWriterQos epoch_writer_qos(const fdds::Publisher& pub, std::size_t vehicles) {
   fdds::DataWriterQos q = pub.get_default_datawriter_qos();
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.reliability().max_blocking_time = duration(10.0);
-  q.reliable_writer_qos().times.heartbeatPeriod = duration(0.1);  // acknowledgments within 0.1 s, not 3 s
+  q.reliable_writer_qos().times.heartbeatPeriod = duration(kEpochHeartbeat_s);
   q.data_sharing().off();
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
