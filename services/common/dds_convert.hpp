@@ -2,8 +2,9 @@
 // server and the replay; incoming samples are validated here and rejected with a reason.
 #pragma once
 
-#include <string>
 #include <urbantoll.h>
+
+#include <string>
 
 #include "gnss/ephemeris/broadcast_records.hpp"
 #include "gnss/obs/observation.hpp"
@@ -14,12 +15,12 @@ namespace urbantoll::service {
 /// Why an incoming epoch is refused (one Prometheus counter label each).
 enum class EpochRejection {
   None,
-  BadVehicleId,   // empty, too long, or characters outside [A-Za-z0-9._:-]
-  BadSatellite,   // unknown system, PRN out of range, duplicate satellite
-  BadRange,       // NaN / infinite / absurd pseudorange or satellite position
-  BadTime,        // NaN time, week out of range
-  Duplicate,      // sequence number already seen for this vehicle
-  OutOfOrder,     // sequence number older than the last one
+  BadVehicleId,     // empty, too long, or characters outside [A-Za-z0-9._:-]
+  BadSatellite,     // unknown system, PRN out of range, duplicate satellite
+  BadRange,         // NaN / infinite / absurd pseudorange or satellite position
+  BadTime,          // NaN time, week out of range
+  Duplicate,        // sequence number already seen for this vehicle
+  OutOfOrder,       // sequence number older than the last one
   TimeOutOfWindow,  // epoch far in the future or past of the server clock window
   UnknownVehicle,   // vehicle not admitted (when an allow-list is configured)
 };
@@ -36,12 +37,13 @@ EpochRejection from_dds(const dds::GnssEpoch& in, gnss::ObsEpoch& out);
 void to_dds(const gnss::KeplerEphemeris& e, dds::BroadcastEphemeris& out);
 void to_dds(const gnss::GlonassEphemeris& e, dds::BroadcastEphemeris& out);
 /// Converts and validates an ephemeris sample; false (and `error`) if it is malformed.
-bool from_dds(const dds::BroadcastEphemeris& in, gnss::KeplerEphemeris& kepler, gnss::GlonassEphemeris& glonass,
-              bool& is_glonass, std::string& error);
+bool from_dds(const dds::BroadcastEphemeris& in, gnss::KeplerEphemeris& kepler,
+              gnss::GlonassEphemeris& glonass, bool& is_glonass, std::string& error);
 
 void to_dds(const gnss::KlobucharCoefficients& k, gnss::GnssSystem system, int leap_seconds,
             dds::IonosphereCoefficients& out);
-bool from_dds(const dds::IonosphereCoefficients& in, gnss::KlobucharCoefficients& k, gnss::GnssSystem& system);
+bool from_dds(const dds::IonosphereCoefficients& in, gnss::KlobucharCoefficients& k,
+              gnss::GnssSystem& system);
 
 /// Fills a PositionFix from an engine fix.
 void to_dds(const std::string& vehicle_id, unsigned long long sequence, const gnss::Fix& fix,

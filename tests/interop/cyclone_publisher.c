@@ -84,8 +84,8 @@ static void take_fixes(dds_entity_t reader, struct fix_state* st) {
       ++st->status_count[f->status <= 5 ? f->status : 6];
       if (st->print)
         printf("fix %s %llu status=%u mode=%u lat=%.7f lon=%.7f h=%.2f used=%u in=%u\n", f->vehicle_id,
-               (unsigned long long)f->sequence_number, f->status, f->mode, f->lat_deg, f->lon_deg, f->height_m,
-               f->satellites_used, f->satellites_in);
+               (unsigned long long)f->sequence_number, f->status, f->mode, f->lat_deg, f->lon_deg,
+               f->height_m, f->satellites_used, f->satellites_in);
     }
     dds_return_loan(reader, samples, n);
   }
@@ -102,19 +102,32 @@ int main(int argc, char** argv) {
     const char* a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : NULL;
 #define ARG(name) (strcmp(a, name) == 0 && (v || (usage(), 0)) && (++i, 1))
-    if (ARG("--rinex")) rinex = v;
-    else if (ARG("--synthetic")) synthetic = strtoull(v, NULL, 10);
-    else if (ARG("--epochs")) max_epochs = strtoull(v, NULL, 10);
-    else if (ARG("--vehicles")) vehicles = (unsigned)strtoul(v, NULL, 10);
-    else if (ARG("--prefix")) prefix = v;
-    else if (ARG("--domain")) domain = atoi(v);
-    else if (ARG("--readers")) readers = (unsigned)strtoul(v, NULL, 10);
-    else if (ARG("--match-timeout")) match_timeout = atof(v);
-    else if (ARG("--fix-timeout")) fix_timeout = atof(v);
-    else if (ARG("--rate")) rate = atof(v);
-    else if (strcmp(a, "--no-fixes") == 0) wait_fixes = 0;
-    else if (strcmp(a, "--print-fixes") == 0) print_fixes = 1;
-    else usage();
+    if (ARG("--rinex"))
+      rinex = v;
+    else if (ARG("--synthetic"))
+      synthetic = strtoull(v, NULL, 10);
+    else if (ARG("--epochs"))
+      max_epochs = strtoull(v, NULL, 10);
+    else if (ARG("--vehicles"))
+      vehicles = (unsigned)strtoul(v, NULL, 10);
+    else if (ARG("--prefix"))
+      prefix = v;
+    else if (ARG("--domain"))
+      domain = atoi(v);
+    else if (ARG("--readers"))
+      readers = (unsigned)strtoul(v, NULL, 10);
+    else if (ARG("--match-timeout"))
+      match_timeout = atof(v);
+    else if (ARG("--fix-timeout"))
+      fix_timeout = atof(v);
+    else if (ARG("--rate"))
+      rate = atof(v);
+    else if (strcmp(a, "--no-fixes") == 0)
+      wait_fixes = 0;
+    else if (strcmp(a, "--print-fixes") == 0)
+      print_fixes = 1;
+    else
+      usage();
 #undef ARG
   }
   if ((!rinex) == (!synthetic) || vehicles == 0 || strlen(prefix) > 20) usage();
@@ -180,8 +193,8 @@ int main(int argc, char** argv) {
       break;
     }
     if (now_s(CLOCK_MONOTONIC) - t_match > match_timeout) {
-      fprintf(stderr, "cyclone_publisher: no match after %.0f s (epoch readers %u, fix writers %u)\n", match_timeout,
-              pm.current_count, sm.current_count);
+      fprintf(stderr, "cyclone_publisher: no match after %.0f s (epoch readers %u, fix writers %u)\n",
+              match_timeout, pm.current_count, sm.current_count);
       return 4;
     }
     sleep_s(0.02);
@@ -276,13 +289,15 @@ int main(int argc, char** argv) {
       sleep_s(0.01);
     }
     take_fixes(reader, &fs);
-    printf("fixes received %llu of %llu (duplicates %llu, other vehicles %llu); status: none %llu unchecked %llu "
-           "valid %llu excluded %llu failed %llu rejected %llu other %llu\n",
-           (unsigned long long)fs.unique, (unsigned long long)published, (unsigned long long)fs.duplicates,
-           (unsigned long long)fs.foreign, (unsigned long long)fs.status_count[0],
-           (unsigned long long)fs.status_count[1], (unsigned long long)fs.status_count[2],
-           (unsigned long long)fs.status_count[3], (unsigned long long)fs.status_count[4],
-           (unsigned long long)fs.status_count[5], (unsigned long long)fs.status_count[6]);
+    printf(
+        "fixes received %llu of %llu (duplicates %llu, other vehicles %llu); status: none %llu unchecked "
+        "%llu "
+        "valid %llu excluded %llu failed %llu rejected %llu other %llu\n",
+        (unsigned long long)fs.unique, (unsigned long long)published, (unsigned long long)fs.duplicates,
+        (unsigned long long)fs.foreign, (unsigned long long)fs.status_count[0],
+        (unsigned long long)fs.status_count[1], (unsigned long long)fs.status_count[2],
+        (unsigned long long)fs.status_count[3], (unsigned long long)fs.status_count[4],
+        (unsigned long long)fs.status_count[5], (unsigned long long)fs.status_count[6]);
     ok = fs.unique == published;
   }
   fflush(stdout);

@@ -2,6 +2,11 @@
 // fastddsgen, urbantoll::proto) that checks every field of the synthetic samples the Cyclone DDS
 // publisher sends (synthetic.h) and, with --echo, answers each epoch with a PositionFix (status 2),
 // so the Cyclone side's fix path is exercised too. Exit 0 when N distinct samples arrived, all exact.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -10,12 +15,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <set>
 #include <string>
 #include <utility>
@@ -103,13 +102,20 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) usage();
       return argv[++i];
     };
-    if (a == "--expect") expect = std::atol(value());
-    else if (a == "--domain") domain = std::atoi(value());
-    else if (a == "--prefix") prefix = value();
-    else if (a == "--timeout") timeout_s = std::atof(value());
-    else if (a == "--echo") echo = true;
-    else if (a == "--dump") dump = true;
-    else usage();
+    if (a == "--expect")
+      expect = std::atol(value());
+    else if (a == "--domain")
+      domain = std::atoi(value());
+    else if (a == "--prefix")
+      prefix = value();
+    else if (a == "--timeout")
+      timeout_s = std::atof(value());
+    else if (a == "--echo")
+      echo = true;
+    else if (a == "--dump")
+      dump = true;
+    else
+      usage();
   }
   if (expect <= 0) usage();
 
@@ -158,13 +164,14 @@ int main(int argc, char** argv) {
       long v = 0;
       if (dump) {
         std::printf("epoch %s %llu %d %.7f %zu\n", sample.vehicle_id().c_str(),
-                    static_cast<unsigned long long>(sample.sequence_number()), sample.gps_week(), sample.gps_tow_s(),
-                    sample.sats().size());
+                    static_cast<unsigned long long>(sample.sequence_number()), sample.gps_week(),
+                    sample.gps_tow_s(), sample.sats().size());
         for (const auto& o : sample.sats())
           std::printf("sat %u %u %.3f %.3f %.3f %.3f %u %d\n", o.system(), o.prn(), o.pseudorange_m(),
                       o.carrier_cycles(), o.doppler_hz(), static_cast<double>(o.cn0_dbhz()), o.lli(),
                       static_cast<int>(static_cast<signed char>(o.glonass_channel())));
-        v = std::strtol(sample.vehicle_id().c_str() + std::min(prefix.size(), sample.vehicle_id().size()), nullptr, 10);
+        v = std::strtol(sample.vehicle_id().c_str() + std::min(prefix.size(), sample.vehicle_id().size()),
+                        nullptr, 10);
       } else {
         v = check_sample(sample, prefix);
       }
@@ -187,8 +194,8 @@ int main(int argc, char** argv) {
     }
   }
   if (writer) writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
-  std::printf("fastdds_reader: received %zu of %ld samples, %d value errors, %ld duplicates\n", seen.size(), expect,
-              errors, duplicates);
+  std::printf("fastdds_reader: received %zu of %ld samples, %d value errors, %ld duplicates\n", seen.size(),
+              expect, errors, duplicates);
   std::fflush(stdout);
   participant->delete_contained_entities();
   factory->delete_participant(participant);

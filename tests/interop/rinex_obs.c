@@ -8,13 +8,20 @@ enum { OBS_C = 0, OBS_L = 1, OBS_D = 2, OBS_S = 3 };
 
 static int system_index(char c) {
   switch (c) {
-    case 'G': return 0;
-    case 'R': return 1;
-    case 'E': return 2;
-    case 'C': return 3;
-    case 'J': return 4;
-    case 'S': return 5;
-    default: return -1;
+    case 'G':
+      return 0;
+    case 'R':
+      return 1;
+    case 'E':
+      return 2;
+    case 'C':
+      return 3;
+    case 'J':
+      return 4;
+    case 'S':
+      return 5;
+    default:
+      return -1;
   }
 }
 
@@ -116,7 +123,8 @@ int rnx_open(struct rnx_reader* r, const char* path) {
         const char letters[3] = {'L', 'D', 'S'};
         for (int k = 0; k < 3; ++k)
           for (int i = 0; i < r->ntypes[s]; ++i)
-            if (types[s][i][0] == letters[k] && types[s][i][1] == types[s][c][1] && types[s][i][2] == types[s][c][2]) {
+            if (types[s][i][0] == letters[k] && types[s][i][1] == types[s][c][1] &&
+                types[s][i][2] == types[s][c][2]) {
               r->col[s][k + 1] = i;
               break;
             }

@@ -86,7 +86,9 @@ MappingFactors niell_from_context(const TropoContext& c, double sin_el) {
 }
 }  // namespace
 
-MappingFactors niell_mapping(const TropoContext& ctx, double sin_el) { return niell_from_context(ctx, sin_el); }
+MappingFactors niell_mapping(const TropoContext& ctx, double sin_el) {
+  return niell_from_context(ctx, sin_el);
+}
 
 double tropo_delay_m(const TropoContext& c, double elevation_rad, TropoMapping mapping) {
   if (!c.valid || elevation_rad <= 0.0) return 0.0;
