@@ -33,32 +33,20 @@ if ((domain < 90 || domain > 99)); then
   echo "DOMAIN must be 90-99" >&2
   exit 2
 fi
+source "$here/tests/cli/lib_server.sh.inc"
 work=$(mktemp -d)
 server_pid=""
 cleanup() {
-  if [[ -n $server_pid ]] && kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
-  fi
+  if [[ -n $server_pid ]]; then stop_bounded "$server_pid" 15 || true; fi
   fastdds shm clean >/dev/null 2>&1 || true
   rm -rf "$work"
 }
 trap cleanup EXIT INT TERM
 
-# SIGTERM, then SIGKILL after 15 s: the server was seen to print its summary and then hang in
-# its teardown (Fast DDS entities) after a run with lost fixes.
+# SIGTERM, then SIGKILL after 15 s (tests/cli/lib_server.sh.inc): the server was seen to print
+# its summary and then hang in its teardown (Fast DDS entities) after a run with lost fixes.
 stop_server() {
-  kill -TERM "$server_pid" 2>/dev/null || true
-  local i
-  for ((i = 0; i < 150; ++i)); do
-    kill -0 "$server_pid" 2>/dev/null || break
-    sleep 0.1
-  done
-  if kill -0 "$server_pid" 2>/dev/null; then
-    echo "  server $server_pid did not exit 15 s after SIGTERM (teardown hang): SIGKILL" >&2
-    kill -KILL "$server_pid" 2>/dev/null || true
-  fi
-  wait "$server_pid" 2>/dev/null || true
+  stop_bounded "$server_pid" 15 || true
   server_pid=""
   fastdds shm clean >/dev/null 2>&1 || true
 }

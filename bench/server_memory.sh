@@ -30,13 +30,11 @@ if ((domain < 90 || domain > 99)); then
   echo "DOMAIN must be 90-99" >&2
   exit 2
 fi
+source "$here/tests/cli/lib_server.sh.inc"
 work=$(mktemp -d)
 server_pid=""
 cleanup() {
-  if [[ -n $server_pid ]] && kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
-  fi
+  if [[ -n $server_pid ]]; then stop_bounded "$server_pid" 15 || true; fi
   fastdds shm clean >/dev/null 2>&1 || true
   rm -rf "$work"
 }
@@ -70,13 +68,7 @@ for n in $sizes; do
   rss=$(rss_kib "$server_pid")
   tracked=$(metric "$port" urbantoll_vehicles_tracked)
   stored=$(metric "$port" urbantoll_fixes_stored_total)
-  kill -TERM "$server_pid" 2>/dev/null || true
-  for _ in $(seq 1 150); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
-  if kill -0 "$server_pid" 2>/dev/null; then
-    echo "server did not exit 15 s after SIGTERM (teardown hang): SIGKILL" >&2
-    kill -KILL "$server_pid" 2>/dev/null || true
-  fi
-  wait "$server_pid" 2>/dev/null || true
+  stop_bounded "$server_pid" 15 || true  # SIGKILL after 15 s (teardown hang seen once)
   server_pid=""
   fastdds shm clean >/dev/null 2>&1 || true
   delta=$((rss - rss0))
