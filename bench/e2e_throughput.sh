@@ -25,23 +25,7 @@ runs=${RUNS:-1}
 paced_limit=${PACED_LIMIT:-300}
 paced=${PACED-"200:100"}  # PACED="" = no paced run
 workers=${WORKERS:-2}
-data=$here/tests/data/urbannav-hk-tst-2019-drive
-obs=$data/COM3_190428_124409.obs
-nav=$data/hksc1180.19n,$data/hksc1180.19b
-
-if ((domain < 90 || domain > 99)); then
-  echo "DOMAIN must be 90-99" >&2
-  exit 2
-fi
-source "$here/tests/cli/lib_server.sh.inc"
-work=$(mktemp -d)
-server_pid=""
-cleanup() {
-  if [[ -n $server_pid ]]; then stop_bounded "$server_pid" 15 || true; fi
-  fastdds shm clean >/dev/null 2>&1 || true
-  rm -rf "$work"
-}
-trap cleanup EXIT INT TERM
+source "$here/bench/lib_service_bench.sh.inc"  # data paths, domain check, $work, cleanup
 
 # SIGTERM, then SIGKILL after 15 s (tests/cli/lib_server.sh.inc): the server was seen to print
 # its summary and then hang in its teardown (Fast DDS entities) after a run with lost fixes.

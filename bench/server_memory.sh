@@ -22,23 +22,7 @@ domain=${DOMAIN:-91}
 sizes=${SIZES:-"1000 10000 100000"}
 epochs=${EPOCHS:-3}
 replay_timeout=${REPLAY_TIMEOUT:-240}
-data=$here/tests/data/urbannav-hk-tst-2019-drive
-obs=$data/COM3_190428_124409.obs
-nav=$data/hksc1180.19n,$data/hksc1180.19b
-
-if ((domain < 90 || domain > 99)); then
-  echo "DOMAIN must be 90-99" >&2
-  exit 2
-fi
-source "$here/tests/cli/lib_server.sh.inc"
-work=$(mktemp -d)
-server_pid=""
-cleanup() {
-  if [[ -n $server_pid ]]; then stop_bounded "$server_pid" 15 || true; fi
-  fastdds shm clean >/dev/null 2>&1 || true
-  rm -rf "$work"
-}
-trap cleanup EXIT INT TERM
+source "$here/bench/lib_service_bench.sh.inc"  # data paths, domain check, $work, cleanup
 
 free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
 rss_kib() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status"; }
