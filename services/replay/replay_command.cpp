@@ -41,6 +41,8 @@ struct ReplayArgs {
   double settle_s = 0.5;  // after the ephemerides are acknowledged, before the first epoch
   std::string out;
   std::string out_vehicle;
+  std::string security_dir;         // DDS Security files (deploy/security/make-certs.sh), empty = off
+  std::string identity = "fleet";  // whose certificate and permissions in security_dir
   // Hidden: rejection tests.
   std::string inject;
   int inject_count = 5;
@@ -99,7 +101,11 @@ int run_replay(const ReplayArgs& a) {
   std::fprintf(stderr, "replay: %zu vehicle(s) from %zu source file(s)\n", vehicles.size(), sources.size());
 
   replay::FixCollector collector(!a.out.empty(), a.out_vehicle);
-  replay::ReplayParticipant participant(a.domain, vehicles.size(), &collector);
+  std::vector<std::string> ids;
+  ids.reserve(vehicles.size());
+  for (const auto& v : vehicles) ids.push_back(v.id);
+  replay::ReplayParticipant participant(a.domain, ids, a.wait_fixes_s > 0.0 || !a.out.empty() ? &collector : nullptr,
+                                        service::SecurityOptions{a.security_dir, a.identity});
 
   const auto nav_files = split_commas(a.nav);
   if (!nav_files.empty()) {
@@ -240,6 +246,10 @@ std::function<int()> add_replay_command(CLI::App& app) {
   s->add_option("--out", args->out,
                 "Write the received fixes as CSV (solve's columns), by vehicle and sequence");
   s->add_option("--out-vehicle", args->out_vehicle, "Only this vehicle's fixes in --out");
+  s->add_option("--security", args->security_dir,
+                "DDS Security: folder of deploy/security/make-certs.sh (CA, governance, certificates)");
+  s->add_option("--identity", args->identity, "With --security: the certificate to use (fleet, a vehicle id)")
+      ->capture_default_str();
   // Hidden options for the rejection tests (docs/replay.md).
   s->add_option("--inject", args->inject, "duplicate | out-of-order | nan | bad-id | future")->group("");
   s->add_option("--inject-count", args->inject_count, "Bad samples to inject")->group("");

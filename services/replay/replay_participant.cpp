@@ -125,11 +125,14 @@ void ReplayParticipant::Deleter::operator()(fdds::DomainParticipant* p) const {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
 }
 
-ReplayParticipant::ReplayParticipant(int domain, std::size_t vehicles,
-                                     fdds::DataReaderListener* fix_listener) {
+ReplayParticipant::ReplayParticipant(int domain, const std::vector<std::string>& vehicle_ids,
+                                     fdds::DataReaderListener* fix_listener,
+                                     const service::SecurityOptions& security) {
+  const std::size_t vehicles = vehicle_ids.size();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  participant_.reset(factory->create_participant(static_cast<fdds::DomainId_t>(domain),
-                                                 factory->get_default_participant_qos()));
+  fdds::DomainParticipantQos pq = factory->get_default_participant_qos();
+  (void)security;  // TODO(security helper): service::apply_security(security, pq)
+  participant_.reset(factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq));
   if (!participant_)
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
   auto& p = *participant_;
@@ -141,7 +144,9 @@ ReplayParticipant::ReplayParticipant(int domain, std::size_t vehicles,
       make_topic(p, kIonosphereTopic, fdds::TypeSupport(new dds::IonosphereCoefficientsPubSubType()));
   fdds::Publisher* pub = p.create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   if (!pub) throw std::runtime_error("cannot create a DDS publisher");
-  epoch_writer_ = pub->create_datawriter(epochs, epoch_writer_qos(*pub, vehicles));
+  // TODO(security helper): the epoch writer in its own publisher whose partitions are the vehicle ids.
+  epoch_writer_ = pub->create_datawriter(epochs, epoch_writer_qos(*pub, vehicles), &epoch_matches_,
+                                         fdds::StatusMask::publication_matched());
   ephemeris_writer_ = pub->create_datawriter(ephemerides, ephemeris_writer_qos(*pub));
   iono_writer_ = pub->create_datawriter(iono, ephemeris_writer_qos(*pub));
   if (!epoch_writer_ || !ephemeris_writer_ || !iono_writer_)

@@ -4,13 +4,19 @@
 
 #include <urbantoll.h>
 
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include "common/dds_security.hpp"
 
 namespace urbantoll::replay {
 
@@ -21,11 +27,14 @@ inline constexpr const char* kFixTopic = "urbantoll/PositionFix";
 
 class ReplayParticipant {
  public:
-  /// Creates the participant on `domain` with every writer, the epoch writer sized for `vehicles`
-  /// instances; the fix reader calls `fix_listener` (which must outlive this object) and is created
-  /// only if it is not null.
-  ReplayParticipant(int domain, std::size_t vehicles,
-                    eprosima::fastdds::dds::DataReaderListener* fix_listener);
+  /// Creates the participant on `domain` with every writer, the epoch writer sized for the
+  /// vehicles and publishing in one partition per vehicle id (the server accepts an epoch only from
+  /// a writer whose partitions name its vehicle; with DDS Security the permissions say which
+  /// partitions an identity may use); the fix reader calls `fix_listener` (which must outlive this
+  /// object) and is created only if it is not null.
+  ReplayParticipant(int domain, const std::vector<std::string>& vehicle_ids,
+                    eprosima::fastdds::dds::DataReaderListener* fix_listener,
+                    const service::SecurityOptions& security = {});
   ~ReplayParticipant();
   ReplayParticipant(const ReplayParticipant&) = delete;
   ReplayParticipant& operator=(const ReplayParticipant&) = delete;
@@ -41,11 +50,26 @@ class ReplayParticipant {
   /// Waits until every matched reader acknowledged what was written; false on timeout.
   bool wait_epochs_acknowledged(double timeout_s);
   bool wait_ephemerides_acknowledged(double timeout_s);
+  /// Counts the epoch readers that matched so far (a restarted server is a new reader): the replay
+  /// re-sends its unanswered epochs when this changes.
+  std::uint64_t epoch_readers_matched() const { return epoch_matches_.matched.load(); }
+  /// Epoch readers matched now.
+  int epoch_readers_current() const { return epoch_matches_.current.load(); }
 
  private:
   struct Deleter {
     void operator()(eprosima::fastdds::dds::DomainParticipant* p) const;
   };
+  struct MatchCounter : eprosima::fastdds::dds::DataWriterListener {
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+      if (s.current_count_change > 0) matched.fetch_add(static_cast<std::uint64_t>(s.current_count_change));
+      current.store(s.current_count);
+    }
+    std::atomic<std::uint64_t> matched{0};
+    std::atomic<int> current{0};
+  };
+  MatchCounter epoch_matches_;  // declared before the participant: outlives its writers
   std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, Deleter> participant_;
   // Entities below are owned by the participant (deleted with its contained entities).
   eprosima::fastdds::dds::DataWriter* epoch_writer_ = nullptr;

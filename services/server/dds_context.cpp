@@ -5,6 +5,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 
@@ -13,7 +14,7 @@ namespace urbantoll::server {
 namespace fdds = eprosima::fastdds::dds;
 using RC = eprosima::fastrtps::types::ReturnCode_t;
 
-fdds::DataReaderQos epoch_reader_qos() {
+fdds::DataReaderQos epoch_reader_qos(std::size_t max_vehicles) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
@@ -23,7 +24,8 @@ fdds::DataReaderQos epoch_reader_qos() {
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = 2000;
   q.resource_limits().max_samples = fdds::LENGTH_UNLIMITED;
-  q.resource_limits().max_instances = 200000;
+  q.resource_limits().max_instances =
+      static_cast<std::int32_t>(std::min<std::size_t>(max_vehicles * kReaderInstancesPerVehicle, 10000000));
   q.resource_limits().max_samples_per_instance = 2000;
   q.resource_limits().allocated_samples = 1000;
   return q;
@@ -88,20 +90,26 @@ fdds::Topic* make_topic(fdds::DomainParticipant* p, const char* name, fdds::Type
 
 }  // namespace
 
-DdsContext::DdsContext(int domain, const std::string& profile_file) {
+DdsContext::DdsContext(const DdsContextOptions& options) {
+  const int domain = options.domain;
+  const std::string& profile_file = options.profile_file;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   const bool profiles = !profile_file.empty();
   if (profiles && factory->load_XML_profiles_file(profile_file) != RC::RETCODE_OK)
     throw std::runtime_error("DDS: cannot load XML profiles " + profile_file);
+  // TODO(security helper): apply service::apply_security(options.security, qos) in both branches.
+  // The listener gets discovery events only (those are not masked); no status of the contained
+  // entities falls through to it.
+  const fdds::StatusMask mask = fdds::StatusMask::none();
   if (profiles) {
-    participant_ =
-        factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain), kParticipantProfile);
+    participant_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain),
+                                                            kParticipantProfile, options.listener, mask);
   } else {
     // Start from the factory's default QoS, which honours FASTRTPS_DEFAULT_PROFILES_FILE (copying
     // PARTICIPANT_QOS_DEFAULT would skip it: Cyclone interop on loopback needs that profile).
     fdds::DomainParticipantQos pq = factory->get_default_participant_qos();
     pq.name("urbantoll-serve");
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq, options.listener, mask);
   }
   check(participant_, "participant");
   try {
@@ -119,7 +127,7 @@ DdsContext::DdsContext(int domain, const std::string& profile_file) {
       iono_reader_ = subscriber_->create_datareader_with_profile(iono, kIonosphereReaderProfile);
       fix_writer_ = publisher_->create_datawriter_with_profile(fixes, kFixWriterProfile);
     } else {
-      epoch_reader_ = subscriber_->create_datareader(epochs, epoch_reader_qos());
+      epoch_reader_ = subscriber_->create_datareader(epochs, epoch_reader_qos(options.max_vehicles));
       ephemeris_reader_ = subscriber_->create_datareader(ephs, ephemeris_reader_qos());
       iono_reader_ = subscriber_->create_datareader(iono, ephemeris_reader_qos());
       fix_writer_ = publisher_->create_datawriter(fixes, fix_writer_qos());

@@ -11,6 +11,12 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <string>
 
+#include "common/dds_security.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipantListener;
+}
+
 namespace urbantoll::server {
 
 inline constexpr const char* kEpochTopic = "urbantoll/GnssEpoch";
@@ -26,14 +32,29 @@ inline constexpr const char* kIonosphereReaderProfile = "urbantoll_ionosphere_re
 inline constexpr const char* kFixWriterProfile = "urbantoll_fix_writer";
 
 /// Programmatic defaults (the same values as deploy/dds/profiles.xml).
-eprosima::fastdds::dds::DataReaderQos epoch_reader_qos();
+/// max_vehicles: the epoch reader's instance limit is derived from it (kReaderInstancesPerVehicle).
+eprosima::fastdds::dds::DataReaderQos epoch_reader_qos(std::size_t max_vehicles = 200000);
 eprosima::fastdds::dds::DataReaderQos ephemeris_reader_qos();
 eprosima::fastdds::dds::DataWriterQos fix_writer_qos();
+
+/// The epoch reader keeps room for twice the vehicles the server tracks: a sender that fills the
+/// server's vehicle limit still leaves the reader able to deliver (and the server to refuse, with
+/// a counted reason) the epochs of further vehicles, instead of DDS dropping them silently.
+inline constexpr std::size_t kReaderInstancesPerVehicle = 2;
+
+struct DdsContextOptions {
+  int domain = 0;
+  std::string profile_file;             // Fast DDS XML profiles, empty = programmatic QoS
+  service::SecurityOptions security;    // empty dir = unsecured
+  std::size_t max_vehicles = 200000;    // sizes the epoch reader's instances
+  /// Receives discovery events (writers appearing / leaving); must outlive the context.
+  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
+};
 
 class DdsContext {
  public:
   /// Throws std::runtime_error when an entity cannot be created or the profile file not loaded.
-  DdsContext(int domain, const std::string& profile_file);
+  explicit DdsContext(const DdsContextOptions& options);
   ~DdsContext();
   DdsContext(const DdsContext&) = delete;
   DdsContext& operator=(const DdsContext&) = delete;

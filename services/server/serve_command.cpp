@@ -93,7 +93,11 @@ int run_serve(const ServerConfig& cfg) {
   so.on_row_committed = [&metrics](double s) { metrics.store.observe(s); };
   store::SqliteFixStore fix_store(cfg.db, so);
 
-  server::DdsContext dds(cfg.domain, cfg.profile);
+  server::DdsContextOptions dds_options;
+  dds_options.domain = cfg.domain;
+  dds_options.profile_file = cfg.profile;
+  dds_options.security = service::SecurityOptions{cfg.security_dir, cfg.identity};
+  server::DdsContext dds(dds_options);
   server::FixPublisher publisher(dds.fix_writer(), metrics);
   server::RejectionLog rejection_log;
   std::atomic<double> newest_gps_s{0.0};
@@ -206,7 +210,7 @@ std::function<int()> add_serve_command(CLI::App& app) {
     std::string config;
     std::string nav;
     CLI::Option *domain, *db, *workers, *metrics_port, *nav_opt, *mode, *profile, *duration, *allow_list,
-        *idle_timeout;
+        *idle_timeout, *security, *identity;
   };
   auto p = std::make_shared<Parsed>();
   CLI::App* s = app.add_subcommand("serve", "Run the DDS positioning server");
@@ -233,6 +237,10 @@ std::function<int()> add_serve_command(CLI::App& app) {
   p->idle_timeout =
       s->add_option("--idle-timeout", f.idle_timeout_s, "Evict vehicles silent this many seconds (0 = never)")
           ->capture_default_str();
+  p->security = s->add_option("--security", f.security_dir,
+                              "DDS Security: folder of deploy/security/make-certs.sh (CA, governance, certificates)");
+  p->identity =
+      s->add_option("--identity", f.identity, "With --security: the certificate to use")->capture_default_str();
   // Hidden (bench/e2e_throughput.sh): same reader and QoS, epochs only counted.
   s->add_flag("--null-sink", p->flags.null_sink, "")->group("");
   return [p] {
@@ -249,6 +257,8 @@ std::function<int()> add_serve_command(CLI::App& app) {
     if (p->duration->count()) cfg.duration_s = given.duration_s;
     if (p->allow_list->count()) cfg.allow_list = given.allow_list;
     if (p->idle_timeout->count()) cfg.idle_timeout_s = given.idle_timeout_s;
+    if (p->security->count()) cfg.security_dir = given.security_dir;
+    if (p->identity->count()) cfg.identity = given.identity;
     cfg.null_sink = given.null_sink;
     return run_serve(cfg);
   };

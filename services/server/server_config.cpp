@@ -42,6 +42,10 @@ void load_json_config(const std::string& path, ServerConfig& cfg) {
         cfg.allow_list = value.get<std::string>();
       } else if (key == "idle-timeout" || key == "idle_timeout") {
         cfg.idle_timeout_s = value.get<double>();
+      } else if (key == "security") {
+        cfg.security_dir = value.get<std::string>();
+      } else if (key == "identity") {
+        cfg.identity = value.get<std::string>();
       } else {
         throw std::runtime_error("unknown key \"" + key + "\"");
       }

@@ -1,175 +1,586 @@
+// SqliteFixStore: a writer thread group-commits queued fixes into a (vehicle, time_ns)-keyed table;
+// failed commits are rolled back and retried with back-off, so a row is only ever lost at shutdown.
 #include "tolling/store/sqlite_fix_store.hpp"
 
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
 namespace urbantoll::store {
 namespace {
 
-constexpr const char* kSchema =
-    "CREATE TABLE IF NOT EXISTS fixes("
-    "vehicle TEXT NOT NULL, seq INTEGER NOT NULL, week INTEGER, tow REAL, x REAL, y REAL, z REAL, "
-    "lat REAL, lon REAL, h REAL, status TEXT, mode TEXT, hpl REAL, vpl REAL, nsat INTEGER, excluded TEXT, "
-    "PRIMARY KEY(vehicle, seq))";
-// First write wins: a re-sent epoch (replay restarted, server restarted) keeps its original fix.
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+constexpr int kSchemaVersion = 2;
+// Another process (an operator's sqlite3 shell, a backup) may hold the write lock for a moment;
+// longer than this, the attempt fails and is retried with back-off, so the writer never sits
+// inside SQLite for long (this also bounds the destructor beyond give_up_after).
+constexpr int kBusyTimeoutMs = 2000;
+// Rows the batch vector holds before it grows: reserved once, so the hot path does not allocate.
+constexpr std::size_t kBatchReserve = 4096;
+// flush() timeouts beyond this wait without a deadline (a deadline this far away may overflow).
+constexpr auto kForever = std::chrono::hours(24 * 365);
+
+// A rowid table (not WITHOUT ROWID): rows (~190 bytes) arrive interleaved across vehicles, so a
+// table clustered on (vehicle, time_ns) splits pages all over; measured with 200k rows of 200
+// vehicles, 500 per transaction: rowid 5.2 s / 37 MB, WITHOUT ROWID 9.1 s / 34 MB. The key index
+// still serves the duplicate read-back (a rare path).
+constexpr const char* kCreateV2 =
+    "CREATE TABLE fixes(vehicle TEXT NOT NULL, time_ns INTEGER NOT NULL, seq INTEGER NOT NULL, "
+    "week INTEGER, tow REAL, stamp REAL, x REAL, y REAL, z REAL, lat REAL, lon REAL, h REAL, "
+    "vel_e REAL, vel_n REAL, vel_u REAL, status TEXT, mode TEXT, hpl REAL, vpl REAL, nsat INTEGER, "
+    "nsat_in INTEGER, excluded TEXT, PRIMARY KEY(vehicle, time_ns))";
+// Version 1 (user_version 0): fixes(vehicle, seq, ...) keyed by (vehicle, seq). Rows that collide
+// on the new key keep the first one written (rowid order), as the store does for new rows.
+constexpr const char* kMigrateV1 =
+    "INSERT OR IGNORE INTO fixes(vehicle, time_ns, seq, week, tow, stamp, x, y, z, lat, lon, h, "
+    "vel_e, vel_n, vel_u, status, mode, hpl, vpl, nsat, nsat_in, excluded) "
+    "SELECT vehicle, urbantoll_time_ns(week, tow), seq, week, tow, tow, x, y, z, lat, lon, h, 0, 0, 0, "
+    "status, mode, hpl, vpl, nsat, 0, excluded FROM fixes_v1 ORDER BY rowid";
+// First write wins: a re-sent epoch (vehicle retry, server restart) keeps its original fix.
 constexpr const char* kInsert =
-    "INSERT INTO fixes(vehicle, seq, week, tow, x, y, z, lat, lon, h, status, mode, hpl, vpl, nsat, "
-    "excluded) "
-    "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16) "
-    "ON CONFLICT(vehicle, seq) DO NOTHING";
+    "INSERT INTO fixes(vehicle, time_ns, seq, week, tow, stamp, x, y, z, lat, lon, h, vel_e, vel_n, "
+    "vel_u, status, mode, hpl, vpl, nsat, nsat_in, excluded) "
+    "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, "
+    "?21, ?22) ON CONFLICT(vehicle, time_ns) DO NOTHING";
+constexpr const char* kSelect =
+    "SELECT seq, week, tow, stamp, x, y, z, lat, lon, h, vel_e, vel_n, vel_u, status, mode, hpl, vpl, "
+    "nsat, nsat_in, excluded FROM fixes WHERE vehicle = ?1 AND time_ns = ?2";
+
+/// The key of version 1 rows, as the server computes it for new ones.
+std::int64_t epoch_time_ns(int week, double tow) {
+  return week >= 0 ? std::llround((week * 604800 + tow) * 1e9) : std::llround(tow * 1e9);
+}
+
+void sql_time_ns(sqlite3_context* ctx, int, sqlite3_value** argv) {
+  const int week = sqlite3_value_type(argv[0]) == SQLITE_NULL ? -1 : sqlite3_value_int(argv[0]);
+  sqlite3_result_int64(ctx, epoch_time_ns(week, sqlite3_value_double(argv[1])));
+}
+
+const char* code_name(int rc) {
+  switch (rc & 0xff) {
+    case SQLITE_ERROR:
+      return "SQLITE_ERROR";
+    case SQLITE_PERM:
+      return "SQLITE_PERM";
+    case SQLITE_ABORT:
+      return "SQLITE_ABORT";
+    case SQLITE_BUSY:
+      return "SQLITE_BUSY";
+    case SQLITE_LOCKED:
+      return "SQLITE_LOCKED";
+    case SQLITE_NOMEM:
+      return "SQLITE_NOMEM";
+    case SQLITE_READONLY:
+      return "SQLITE_READONLY";
+    case SQLITE_INTERRUPT:
+      return "SQLITE_INTERRUPT";
+    case SQLITE_IOERR:
+      return "SQLITE_IOERR";
+    case SQLITE_CORRUPT:
+      return "SQLITE_CORRUPT";
+    case SQLITE_FULL:
+      return "SQLITE_FULL";
+    case SQLITE_CANTOPEN:
+      return "SQLITE_CANTOPEN";
+    case SQLITE_PROTOCOL:
+      return "SQLITE_PROTOCOL";
+    case SQLITE_SCHEMA:
+      return "SQLITE_SCHEMA";
+    case SQLITE_CONSTRAINT:
+      return "SQLITE_CONSTRAINT";
+    case SQLITE_MISMATCH:
+      return "SQLITE_MISMATCH";
+    case SQLITE_MISUSE:
+      return "SQLITE_MISUSE";
+    case SQLITE_NOTADB:
+      return "SQLITE_NOTADB";
+    default:
+      return "SQLITE_?";
+  }
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("SqliteFixStoreOptions: " + what);
+}
+
+void validate(const SqliteFixStoreOptions& o) {
+  const auto ms = [](milliseconds d) { return std::to_string(d.count()) + " ms"; };
+  require(o.batch_rows >= 1, "batch_rows must be >= 1 (got 0)");
+  require(o.max_commit_delay > milliseconds(0) && o.max_commit_delay <= milliseconds(1000),
+          "max_commit_delay must be in (0, 1000 ms] (got " + ms(o.max_commit_delay) + ")");
+  require(o.linger >= milliseconds(0) && o.linger <= o.max_commit_delay,
+          "linger must be in [0, max_commit_delay] (got " + ms(o.linger) + ")");
+  require(o.max_queued_rows >= o.batch_rows, "max_queued_rows (" + std::to_string(o.max_queued_rows) +
+                                                 ") must be >= batch_rows (" + std::to_string(o.batch_rows) +
+                                                 ")");
+  require(o.retry_initial > milliseconds(0), "retry_initial must be > 0 (got " + ms(o.retry_initial) + ")");
+  require(o.retry_max >= o.retry_initial,
+          "retry_max (" + ms(o.retry_max) + ") must be >= retry_initial (" + ms(o.retry_initial) + ")");
+  require(o.give_up_after >= milliseconds(0), "give_up_after must be >= 0 (got " + ms(o.give_up_after) + ")");
+}
+
+std::string column_text(sqlite3_stmt* st, int col) {
+  const unsigned char* t = sqlite3_column_text(st, col);
+  return t ? std::string(reinterpret_cast<const char*>(t),
+                         static_cast<std::size_t>(sqlite3_column_bytes(st, col)))
+           : std::string();
+}
+
+// quick_check reports "*** in database main ***" then one problem a line: keep the first problem.
+std::string first_problem(const std::string& report) {
+  std::size_t begin = 0;
+  while (begin < report.size()) {
+    const std::size_t end = std::min(report.find('\n', begin), report.size());
+    if (report.compare(begin, 3, "***") != 0) return report.substr(begin, end - begin);
+    begin = end + 1;
+  }
+  return report;
+}
+
+void bind_text(sqlite3_stmt* st, int col, const std::string& s) {
+  sqlite3_bind_text(st, col, s.data(), static_cast<int>(s.size()), SQLITE_STATIC);
+}
+
+double seconds_since(Clock::time_point t, Clock::time_point now) {
+  return std::chrono::duration<double>(now - t).count();
+}
 
 }  // namespace
 
 void SqliteFixStore::DbCloser::operator()(sqlite3* db) const { sqlite3_close(db); }
 void SqliteFixStore::StmtFinalizer::operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
 
+// ---------------------------------------------------------------------------------------------
+// Open
+
 SqliteFixStore::SqliteFixStore(const std::string& path, SqliteFixStoreOptions options)
-    : options_(std::move(options)) {
-  if (options_.batch_rows == 0) options_.batch_rows = 1;
-  sqlite3* db = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
-  db_.reset(db);  // closed even when open failed
-  if (rc != SQLITE_OK) throw std::runtime_error("cannot open " + path + ": " + sqlite3_errmsg(db));
-  sqlite3_busy_timeout(db, 5000);
-  exec("PRAGMA journal_mode=WAL");
-  exec("PRAGMA synchronous=NORMAL");
-  exec(kSchema);
-  sqlite3_stmt* stmt = nullptr;
-  if (sqlite3_prepare_v3(db, kInsert, -1, SQLITE_PREPARE_PERSISTENT, &stmt, nullptr) != SQLITE_OK)
-    throw std::runtime_error(std::string("cannot prepare insert: ") + sqlite3_errmsg(db));
-  insert_.reset(stmt);
+    : path_(path), options_(std::move(options)) {
+  validate(options_);
+  open_checked();
+  create_or_migrate();
+  read_summary();
+  insert_ = prepare(kInsert);
+  select_ = prepare(kSelect);
+  begin_ = prepare("BEGIN IMMEDIATE");
+  commit_ = prepare("COMMIT");
+  rollback_ = prepare("ROLLBACK");
+  batch_.reserve(std::min(options_.batch_rows, kBatchReserve));
   writer_ = std::thread([this] { run(); });
 }
 
+void SqliteFixStore::open_checked() {
+  sqlite3* db = nullptr;
+  // NOMUTEX: the connection is used by one thread at a time (this constructor, then the writer).
+  const int rc = sqlite3_open_v2(path_.c_str(), &db,
+                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
+  db_.reset(db);  // closed even when open failed
+  if (rc != SQLITE_OK) throw std::runtime_error(path_ + ": cannot open: " + sqlite3_errmsg(db));
+  sqlite3_extended_result_codes(db, 1);
+  sqlite3_busy_timeout(db, kBusyTimeoutMs);
+
+  sqlite3_stmt* raw = nullptr;
+  int check = sqlite3_prepare_v2(db, "PRAGMA quick_check", -1, &raw, nullptr);
+  Stmt st(raw);
+  std::string first = sqlite3_errmsg(db);
+  if (check == SQLITE_OK) {
+    check = sqlite3_step(st.get());
+    first = check == SQLITE_ROW ? first_problem(column_text(st.get(), 0)) : sqlite3_errmsg(db);
+  }
+  if ((check & 0xff) == SQLITE_NOTADB) throw std::runtime_error(path_ + ": not an SQLite database");
+  if (check != SQLITE_ROW && (check & 0xff) != SQLITE_CORRUPT)
+    throw std::runtime_error(path_ + ": cannot check the database: " + first + " (" + code_name(check) + ")");
+  if (check != SQLITE_ROW || first != "ok")
+    throw std::runtime_error(path_ + ": database is corrupt (quick_check: " + first +
+                             "); refusing to use it");
+  st.reset();
+
+  // synchronous=NORMAL in WAL mode: a commit survives a crash of the process (kill -9); a power
+  // loss or an OS crash may lose the last transactions (never corrupts the file).
+  exec("PRAGMA journal_mode=WAL");
+  exec("PRAGMA synchronous=NORMAL");
+  if (options_.max_pages > 0) exec(("PRAGMA max_page_count=" + std::to_string(options_.max_pages)).c_str());
+}
+
+void SqliteFixStore::create_or_migrate() {
+  const std::int64_t version = query_int("PRAGMA user_version");
+  if (version == kSchemaVersion) return;
+  if (version > kSchemaVersion)
+    throw std::runtime_error(path_ + ": schema version " + std::to_string(version) +
+                             " is newer than this program's (" + std::to_string(kSchemaVersion) +
+                             "); refusing to use it");
+  const bool v1 = query_int("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'fixes'") > 0;
+  if (v1 && query_int("SELECT count(*) FROM pragma_table_info('fixes') WHERE name IN "
+                      "('vehicle', 'seq', 'week', 'tow')") != 4)
+    throw std::runtime_error(path_ + ": table fixes has an unknown layout (user_version " +
+                             std::to_string(version) + "); refusing to use it");
+  if (sqlite3_create_function(db_.get(), "urbantoll_time_ns", 2, SQLITE_UTF8 | SQLITE_DETERMINISTIC, nullptr,
+                              sql_time_ns, nullptr, nullptr) != SQLITE_OK)
+    throw std::runtime_error(path_ + ": " + sqlite3_errmsg(db_.get()));
+  exec("BEGIN IMMEDIATE");
+  try {
+    if (v1) exec("ALTER TABLE fixes RENAME TO fixes_v1");
+    exec(kCreateV2);
+    if (v1) exec(kMigrateV1);
+    if (v1) exec("DROP TABLE fixes_v1");
+    exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
+    exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+void SqliteFixStore::read_summary() {
+  Stmt st = prepare("SELECT count(*), count(DISTINCT vehicle), coalesce(max(time_ns), 0) FROM fixes");
+  if (sqlite3_step(st.get()) != SQLITE_ROW)
+    throw std::runtime_error(path_ + ": cannot read the summary: " + sqlite3_errmsg(db_.get()));
+  summary_.rows = static_cast<std::uint64_t>(sqlite3_column_int64(st.get(), 0));
+  summary_.vehicles = static_cast<std::uint64_t>(sqlite3_column_int64(st.get(), 1));
+  summary_.newest_time_ns = sqlite3_column_int64(st.get(), 2);
+}
+
+SqliteFixStore::Stmt SqliteFixStore::prepare(const char* sql) const {
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v3(db_.get(), sql, -1, SQLITE_PREPARE_PERSISTENT, &st, nullptr) != SQLITE_OK)
+    throw std::runtime_error(path_ + ": cannot prepare " + sql + ": " + sqlite3_errmsg(db_.get()));
+  return Stmt(st);
+}
+
+void SqliteFixStore::exec(const char* sql) const {
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db_.get(), sql, nullptr, nullptr, &err);
+  if (rc != SQLITE_OK) {
+    const std::string msg = err ? err : sqlite3_errmsg(db_.get());
+    sqlite3_free(err);
+    throw std::runtime_error(path_ + ": " + sql + ": " + msg + " (" + code_name(rc) + ")");
+  }
+}
+
+std::int64_t SqliteFixStore::query_int(const char* sql) const {
+  Stmt st = prepare(sql);
+  const int rc = sqlite3_step(st.get());
+  if (rc != SQLITE_ROW)
+    throw std::runtime_error(path_ + ": " + sql + ": " + sqlite3_errmsg(db_.get()) + " (" + code_name(rc) +
+                             ")");
+  return sqlite3_column_int64(st.get(), 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Callers' side
+
 SqliteFixStore::~SqliteFixStore() {
+  flush(options_.give_up_after);
   {
     std::lock_guard lock(mutex_);
-    stop_ = true;
+    stop_ = true;  // the writer finishes its transaction, then gives up what is left
   }
   work_cv_.notify_all();
   space_cv_.notify_all();
-  writer_.join();  // the writer drains the queue before it returns
-}
-
-void SqliteFixStore::exec(const char* sql) {
-  char* err = nullptr;
-  if (sqlite3_exec(db_.get(), sql, nullptr, nullptr, &err) != SQLITE_OK) {
-    std::string msg = err ? err : "unknown error";
-    sqlite3_free(err);
-    throw std::runtime_error(std::string("sqlite: ") + sql + ": " + msg);
-  }
+  done_cv_.notify_all();
+  writer_.join();
 }
 
 void SqliteFixStore::append(FixRecord record) {
-  std::unique_lock lock(mutex_);
-  space_cv_.wait(lock, [&] { return queue_.size() < options_.max_queued_rows || stop_; });
-  queue_.push_back({std::move(record), std::chrono::steady_clock::now()});
+  Lock lock(mutex_);
+  space_cv_.wait(lock, [&] { return queue_.size() + in_flight_ < options_.max_queued_rows || stop_; });
+  if (stop_) {  // only while the store is destroyed: the writer is gone
+    ++failed_;
+    return;
+  }
+  const bool was_empty = queue_.empty();
+  queue_.push_back({std::move(record), Clock::now()});
   ++appended_;
-  if (queue_.size() >= options_.batch_rows) work_cv_.notify_one();
+  if (was_empty || queue_.size() >= options_.batch_rows) work_cv_.notify_one();
 }
 
-void SqliteFixStore::flush() {
-  std::unique_lock lock(mutex_);
+bool SqliteFixStore::flush(std::chrono::milliseconds timeout) {
+  Lock lock(mutex_);
   const std::uint64_t target = appended_;
-  flush_target_ = std::max(flush_target_, target);
+  const auto done = [&] { return processed_ >= target; };
+  if (done()) return true;
+  if (std::this_thread::get_id() == writer_.get_id()) return false;  // from a callback: cannot wait
+  ++flush_waiters_;                                                  // ends a linger
   work_cv_.notify_one();
-  done_cv_.wait(lock, [&] { return processed_ >= target; });
+  bool ok = true;
+  if (timeout >= kForever)
+    done_cv_.wait(lock, done);
+  else
+    ok = done_cv_.wait_for(lock, timeout, done);
+  --flush_waiters_;
+  return ok;
 }
 
 std::uint64_t SqliteFixStore::stored() const {
   std::lock_guard lock(mutex_);
   return stored_;
 }
+
 std::uint64_t SqliteFixStore::duplicates() const {
   std::lock_guard lock(mutex_);
   return duplicates_;
 }
+
 std::uint64_t SqliteFixStore::failed() const {
   std::lock_guard lock(mutex_);
   return failed_;
 }
-std::size_t SqliteFixStore::queued() const {
+
+StoreHealth SqliteFixStore::health() const {
   std::lock_guard lock(mutex_);
-  return queue_.size();
+  StoreHealth h = health_;
+  h.queued = queue_.size() + in_flight_;
+  if (in_flight_ > 0)
+    h.oldest_queued_s = seconds_since(in_flight_oldest_, Clock::now());
+  else if (!queue_.empty())
+    h.oldest_queued_s = seconds_since(queue_.front().enqueued, Clock::now());
+  return h;
 }
+
+void SqliteFixStore::set_max_pages(std::uint64_t pages) {
+  const std::string sql = "PRAGMA max_page_count=" + std::to_string(pages);
+  if (std::this_thread::get_id() == writer_.get_id()) {  // from a callback: between transactions
+    sqlite3_exec(db_.get(), sql.c_str(), nullptr, nullptr, nullptr);
+    return;
+  }
+  Lock lock(mutex_);
+  max_pages_request_ = pages;
+  const std::uint64_t ticket = ++pages_requested_;
+  work_cv_.notify_one();
+  done_cv_.wait(lock, [&] { return pages_applied_ >= ticket || stop_; });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writer thread
 
 void SqliteFixStore::run() {
-  std::deque<Pending> batch;
-  std::unique_lock lock(mutex_);
-  for (;;) {
-    // Wait for a full batch, the batch interval after the oldest row, a flush, or stop.
-    if (queue_.empty()) {
-      work_cv_.wait(lock, [&] { return !queue_.empty() || stop_; });
-      if (queue_.empty() && stop_) return;
-    }
-    const auto deadline = queue_.front().enqueued + options_.batch_interval;
-    work_cv_.wait_until(lock, deadline, [&] {
-      return queue_.size() >= options_.batch_rows || processed_ < flush_target_ || stop_;
-    });
-    const std::size_t n = std::min(queue_.size(), options_.batch_rows);
-    for (std::size_t i = 0; i < n; ++i) {
-      batch.push_back(std::move(queue_.front()));
-      queue_.pop_front();
-    }
-    space_cv_.notify_all();
+  Lock lock(mutex_);
+  while (wait_for_work(lock)) {
+    if (batch_.empty()) linger(lock);
+    top_up_batch();
     lock.unlock();
-    write_batch(batch);
+    const int rc = write_batch();
     lock.lock();
-    done_cv_.notify_all();
+    if (rc == SQLITE_OK)
+      on_success(lock);
+    else
+      on_failure(lock);
   }
 }
 
-void SqliteFixStore::write_batch(std::deque<Pending>& batch) {
-  std::uint64_t ok = 0, dup = 0, bad = 0;
-  sqlite3* db = db_.get();
+// Waits until there is something to commit (new rows, or a failed batch whose back-off expired);
+// applies set_max_pages() requests meanwhile. Returns false when the store stops.
+bool SqliteFixStore::wait_for_work(Lock& lock) {
+  for (;;) {
+    if (pages_requested_ != pages_applied_) {
+      apply_max_pages(lock);
+      continue;
+    }
+    if (stop_) {
+      give_up(lock);
+      return false;
+    }
+    if (failures_in_row_ > 0) {
+      if (Clock::now() >= retry_at_) return true;
+      work_cv_.wait_until(lock, retry_at_);
+      continue;
+    }
+    if (!queue_.empty()) return true;
+    work_cv_.wait(lock);
+  }
+}
+
+// An idle writer may wait `linger` (counted from the oldest queued row) for a fuller transaction;
+// with linger <= max_commit_delay, a row waits at most one transaction plus the linger.
+void SqliteFixStore::linger(Lock& lock) {
+  if (options_.linger <= milliseconds(0) || queue_.empty()) return;
+  const auto deadline = queue_.front().enqueued + options_.linger;
+  work_cv_.wait_until(lock, deadline, [&] {
+    return queue_.size() >= options_.batch_rows || stop_ || flush_waiters_ > 0 ||
+           pages_requested_ != pages_applied_;
+  });
+}
+
+void SqliteFixStore::apply_max_pages(Lock& lock) {
+  const std::uint64_t ticket = pages_requested_;
+  const std::string sql = "PRAGMA max_page_count=" + std::to_string(max_pages_request_);
+  lock.unlock();
+  const int rc = step_sql_once(sql);
+  lock.lock();
+  pages_applied_ = ticket;
+  retry_at_ = Clock::now();  // a batch that failed for lack of room is retried at once
+  done_cv_.notify_all();
+  if (rc != SQLITE_OK) {
+    const std::string msg = path_ + ": " + sql + ": " + attempt_error_;
+    lock.unlock();
+    if (options_.on_error) options_.on_error(msg);
+    lock.lock();
+  }
+}
+
+int SqliteFixStore::step_sql_once(const std::string& sql) {
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db_.get(), sql.c_str(), nullptr, nullptr, &err);
+  attempt_error_ = err ? err : "";
+  sqlite3_free(err);
+  return rc;
+}
+
+void SqliteFixStore::top_up_batch() {
+  while (batch_.size() < options_.batch_rows && !queue_.empty()) {
+    batch_.push_back(std::move(queue_.front()));
+    queue_.pop_front();
+  }
+  in_flight_ = batch_.size();
+  if (!batch_.empty()) in_flight_oldest_ = batch_.front().enqueued;
+}
+
+// One transaction for the whole batch; on any failure it is rolled back and the batch kept.
+int SqliteFixStore::write_batch() {
+  existing_.clear();
+  int rc = step(begin_.get());
+  for (std::size_t i = 0; rc == SQLITE_OK && i < batch_.size(); ++i) rc = insert_row(batch_[i]);
+  sqlite3_clear_bindings(insert_.get());  // the bound strings live in batch_
+  sqlite3_clear_bindings(select_.get());
+  if (rc == SQLITE_OK) rc = step(commit_.get());
+  if (rc != SQLITE_OK && !sqlite3_get_autocommit(db_.get())) {
+    const std::string error = attempt_error_;
+    step(rollback_.get());
+    attempt_error_ = error;
+  }
+  return rc;
+}
+
+// Steps a statement that returns no row; on failure keeps the message in attempt_error_.
+int SqliteFixStore::step(sqlite3_stmt* stmt) {
+  int rc = sqlite3_step(stmt);
+  if (rc == SQLITE_DONE || rc == SQLITE_ROW)
+    rc = SQLITE_OK;
+  else
+    attempt_error_ = error_text(rc);
+  sqlite3_reset(stmt);
+  return rc;
+}
+
+int SqliteFixStore::insert_row(Pending& p) {
+  const FixRecord& r = p.record;
   sqlite3_stmt* st = insert_.get();
-  const bool in_tx = sqlite3_exec(db, "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK;
-  for (auto& p : batch) {
-    const FixRecord& r = p.record;
-    sqlite3_reset(st);
-    sqlite3_bind_text(st, 1, r.vehicle.data(), static_cast<int>(r.vehicle.size()), SQLITE_STATIC);
-    sqlite3_bind_int64(st, 2, static_cast<sqlite3_int64>(r.seq));
-    sqlite3_bind_int(st, 3, r.week);
-    sqlite3_bind_double(st, 4, r.tow);
-    sqlite3_bind_double(st, 5, r.x);
-    sqlite3_bind_double(st, 6, r.y);
-    sqlite3_bind_double(st, 7, r.z);
-    sqlite3_bind_double(st, 8, r.lat);
-    sqlite3_bind_double(st, 9, r.lon);
-    sqlite3_bind_double(st, 10, r.h);
-    sqlite3_bind_text(st, 11, r.status.data(), static_cast<int>(r.status.size()), SQLITE_STATIC);
-    sqlite3_bind_text(st, 12, r.mode.data(), static_cast<int>(r.mode.size()), SQLITE_STATIC);
-    sqlite3_bind_double(st, 13, r.hpl);
-    sqlite3_bind_double(st, 14, r.vpl);
-    sqlite3_bind_int(st, 15, r.nsat);
-    sqlite3_bind_text(st, 16, r.excluded.data(), static_cast<int>(r.excluded.size()), SQLITE_STATIC);
-    if (sqlite3_step(st) == SQLITE_DONE)
-      ++(sqlite3_changes(db) > 0 ? ok : dup);
-    else
-      ++bad;
+  bind_text(st, 1, r.vehicle);
+  sqlite3_bind_int64(st, 2, r.time_ns);
+  sqlite3_bind_int64(st, 3, static_cast<sqlite3_int64>(r.seq));
+  sqlite3_bind_int(st, 4, r.week);
+  const double reals[] = {r.tow, r.stamp, r.x, r.y, r.z, r.lat, r.lon, r.h, r.vel_e, r.vel_n, r.vel_u};
+  int col = 5;
+  for (const double v : reals) sqlite3_bind_double(st, col++, v);
+  bind_text(st, 16, r.status);
+  bind_text(st, 17, r.mode);
+  sqlite3_bind_double(st, 18, r.hpl);
+  sqlite3_bind_double(st, 19, r.vpl);
+  sqlite3_bind_int(st, 20, r.nsat);
+  sqlite3_bind_int(st, 21, r.nsat_in);
+  bind_text(st, 22, r.excluded);
+  const int rc = step(st);
+  if (rc != SQLITE_OK) return rc;
+  p.inserted = sqlite3_changes(db_.get()) > 0;  // 0: DO NOTHING, the key was already stored
+  return p.inserted || !options_.on_committed ? SQLITE_OK : read_existing(r);
+}
+
+// Reads the stored row of a duplicate (same connection and transaction: sees this batch's rows).
+int SqliteFixStore::read_existing(const FixRecord& appended) {
+  sqlite3_stmt* st = select_.get();
+  bind_text(st, 1, appended.vehicle);
+  sqlite3_bind_int64(st, 2, appended.time_ns);
+  const int rc = sqlite3_step(st);
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE) return step(st);  // records the error, resets
+  FixRecord& e = existing_.emplace_back(appended);
+  if (rc == SQLITE_ROW) {
+    e.seq = static_cast<std::uint64_t>(sqlite3_column_int64(st, 0));
+    e.week = sqlite3_column_int(st, 1);
+    double* reals[] = {&e.tow, &e.stamp, &e.x,     &e.y,     &e.z,    &e.lat,
+                       &e.lon, &e.h,     &e.vel_e, &e.vel_n, &e.vel_u};
+    int col = 2;
+    for (double* v : reals) *v = sqlite3_column_double(st, col++);
+    e.status = column_text(st, 13);
+    e.mode = column_text(st, 14);
+    e.hpl = sqlite3_column_double(st, 15);
+    e.vpl = sqlite3_column_double(st, 16);
+    e.nsat = sqlite3_column_int(st, 17);
+    e.nsat_in = sqlite3_column_int(st, 18);
+    e.excluded = column_text(st, 19);
   }
   sqlite3_reset(st);
-  sqlite3_clear_bindings(st);
-  if (in_tx && sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) {
-    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
-    bad += ok + dup;
-    ok = dup = 0;
+  return SQLITE_OK;
+}
+
+// Callbacks first (outside the mutex, in append order), then the counters: when flush() returns
+// true, every callback of the flushed rows has run.
+void SqliteFixStore::on_success(Lock& lock) {
+  lock.unlock();
+  std::uint64_t inserted = 0;
+  for (const Pending& p : batch_) inserted += p.inserted ? 1 : 0;
+  if (options_.on_committed) {
+    const auto now = Clock::now();
+    std::size_t k = 0;
+    for (const Pending& p : batch_) {
+      const double wait_s = seconds_since(p.enqueued, now);
+      options_.on_committed(p.inserted ? p.record : existing_[k++], p.inserted, wait_s);
+    }
   }
-  if (options_.on_row_committed && ok > 0) {
-    const auto now = std::chrono::steady_clock::now();
-    for (const auto& p : batch)
-      options_.on_row_committed(std::chrono::duration<double>(now - p.enqueued).count());
-  }
-  const std::uint64_t n = batch.size();
-  batch.clear();
-  std::lock_guard lock(mutex_);
-  stored_ += ok;
-  duplicates_ += dup;
-  failed_ += bad;
-  processed_ += n;
+  if (failures_in_row_ > 0 && options_.on_error)
+    options_.on_error(path_ + ": commits recovered after " + std::to_string(failures_in_row_) +
+                      " failed attempts");
+  lock.lock();
+  stored_ += inserted;
+  duplicates_ += batch_.size() - inserted;
+  processed_ += batch_.size();
+  batch_.clear();
+  in_flight_ = 0;
+  health_.healthy = true;
+  failures_in_row_ = 0;
+  done_cv_.notify_all();
+  space_cv_.notify_all();
+}
+
+void SqliteFixStore::on_failure(Lock& lock) {
+  ++failures_in_row_;
+  ++health_.commit_failures;
+  health_.healthy = false;
+  health_.last_error = attempt_error_;
+  backoff_ = failures_in_row_ == 1 ? options_.retry_initial : std::min(backoff_ * 2, options_.retry_max);
+  retry_at_ = Clock::now() + backoff_;
+  if (!options_.on_error) return;
+  const std::string msg = attempt_error_ + "; " + std::to_string(in_flight_ + queue_.size()) +
+                          " rows kept, retry in " + std::to_string(backoff_.count()) + " ms";
+  lock.unlock();
+  options_.on_error(msg);
+  lock.lock();
+}
+
+// At shutdown: rows not committed by now are given up (the only place rows are ever dropped).
+void SqliteFixStore::give_up(Lock& lock) {
+  const std::size_t n = batch_.size() + queue_.size();
+  failed_ += n;
+  batch_.clear();
+  queue_.clear();
+  in_flight_ = 0;
+  done_cv_.notify_all();
+  space_cv_.notify_all();
+  if (n == 0 || !options_.on_error) return;
+  const std::string msg =
+      path_ + ": gave up " + std::to_string(n) + " rows at shutdown (last error: " + health_.last_error + ")";
+  lock.unlock();
+  options_.on_error(msg);
+  lock.lock();
+}
+
+std::string SqliteFixStore::error_text(int rc) const {
+  std::string text = path_ + ": " + sqlite3_errmsg(db_.get()) + " (" + code_name(rc);
+  if (rc != (rc & 0xff)) text += ", extended " + std::to_string(rc);
+  return text + ")";
 }
 
 }  // namespace urbantoll::store
