@@ -9,6 +9,13 @@
     <participant profile_name="urbantoll_participant">
       <rtps>
         <name>urbantoll-serve</name>
+        <!-- Vehicles notice a dead server within 5 s (default 20 s) and re-send to its successor. -->
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
 

@@ -26,6 +26,12 @@ const char* to_string(EpochRejection r) {
       return "time_out_of_window";
     case EpochRejection::UnknownVehicle:
       return "unknown_vehicle";
+    case EpochRejection::WriterMismatch:
+      return "writer_mismatch";
+    case EpochRejection::VehicleLimit:
+      return "vehicle_limit";
+    case EpochRejection::ImplausibleSatellite:
+      return "implausible_satellite";
   }
   return "?";
 }
@@ -90,7 +96,8 @@ EpochRejection from_dds(const dds::GnssEpoch& in, gnss::ObsEpoch& out) {
   if (!std::isfinite(in.gps_tow_s()) || !std::isfinite(in.stamp_s())) return EpochRejection::BadTime;
   out = gnss::ObsEpoch{};
   if (in.gps_week() >= 0) {
-    if (in.gps_week() > 10000 || in.gps_tow_s() < 0.0 || in.gps_tow_s() >= 604800.0)
+    if (in.gps_week() < kMinGpsWeek || in.gps_week() > 10000 || in.gps_tow_s() < 0.0 ||
+        in.gps_tow_s() >= 604800.0)
       return EpochRejection::BadTime;
     // The time of week travels as one double (ulp 7e-12 s at 5e5 s): round its fraction to the
     // nanosecond so that the epoch time is the one the publisher's reader produced, to ~1e-16 s.
@@ -100,6 +107,9 @@ EpochRejection from_dds(const dds::GnssEpoch& in, gnss::ObsEpoch& out) {
     out.gps_time_valid = true;
     out.stamp_s = in.gps_tow_s();
   } else {
+    // A data-set stamp counts seconds from a start of its own (smartLoc: the drive's start):
+    // never negative. Its upper bound depends on the server clock (EpochProcessor).
+    if (in.stamp_s() < 0.0) return EpochRejection::BadTime;
     out.gps_time_valid = false;
     out.stamp_s = in.stamp_s();
     out.time = from_gps_seconds(in.stamp_s());

@@ -15,15 +15,22 @@ namespace urbantoll::service {
 /// Why an incoming epoch is refused (one Prometheus counter label each).
 enum class EpochRejection {
   None,
-  BadVehicleId,     // empty, too long, or characters outside [A-Za-z0-9._:-]
-  BadSatellite,     // unknown system, PRN out of range, duplicate satellite
-  BadRange,         // NaN / infinite / absurd pseudorange or satellite position
-  BadTime,          // NaN time, week out of range
-  Duplicate,        // sequence number already seen for this vehicle
-  OutOfOrder,       // sequence number older than the last one
-  TimeOutOfWindow,  // epoch far in the future or past of the server clock window
-  UnknownVehicle,   // vehicle not admitted (when an allow-list is configured)
+  BadVehicleId,          // empty, too long, or characters outside [A-Za-z0-9._:-]
+  BadSatellite,          // unknown system, PRN out of range, duplicate satellite
+  BadRange,              // NaN / infinite / absurd pseudorange or satellite position
+  BadTime,               // NaN time, week out of range
+  Duplicate,             // sequence number already seen for this vehicle
+  OutOfOrder,            // sequence number older than the last one
+  TimeOutOfWindow,       // epoch far in the future or past of the server clock window
+  UnknownVehicle,        // vehicle not admitted (when an allow-list is configured)
+  WriterMismatch,        // the DDS writer may not speak for this vehicle (partition / binding rule)
+  VehicleLimit,          // a new vehicle while the server already tracks --max-vehicles
+  ImplausibleSatellite,  // a sender-supplied satellite position off its orbit or its ephemeris
 };
+inline constexpr int kEpochRejectionCount = static_cast<int>(EpochRejection::ImplausibleSatellite) + 1;
+
+/// GPS week 1024 (1999-08-22, the first week rollover): no receiver of this service is older.
+inline constexpr int kMinGpsWeek = 1024;
 const char* to_string(EpochRejection r);
 
 bool valid_vehicle_id(const std::string& id);

@@ -19,8 +19,8 @@ double wall_time_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-FixCollector::FixCollector(bool keep, std::string only_vehicle)
-    : keep_(keep), only_vehicle_(std::move(only_vehicle)) {}
+FixCollector::FixCollector(bool keep, std::string only_vehicle, Outbox* outbox)
+    : keep_(keep), only_vehicle_(std::move(only_vehicle)), outbox_(outbox) {}
 
 void FixCollector::on_data_available(fdds::DataReader* reader) {
   // Batches with loans, one lock and one wake-up per batch: taking one sample at a time (each
@@ -34,6 +34,10 @@ void FixCollector::on_data_available(fdds::DataReader* reader) {
       for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
         if (!infos[i].valid_data) continue;
         const dds::PositionFix& fix = data[i];
+        if (outbox_ && !outbox_->answered(fix.vehicle_id().to_string(), fix.sequence_number())) {
+          ++ignored_;
+          continue;
+        }
         ++received_;
         last_arrival_s_ = now;
         if (fix.epoch_sent_time_s() > 0.0 && std::isfinite(fix.epoch_sent_time_s()))
@@ -57,6 +61,11 @@ std::size_t FixCollector::wait_for(std::size_t count, double timeout_s) {
 std::size_t FixCollector::received() const {
   std::lock_guard lock(mutex_);
   return received_;
+}
+
+std::size_t FixCollector::ignored() const {
+  std::lock_guard lock(mutex_);
+  return ignored_;
 }
 
 double FixCollector::last_arrival_s() const {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "replay/outbox.hpp"
+
 namespace urbantoll::replay {
 
 /// Wall-clock seconds (system clock) as stamped into sent_time_s.
@@ -20,14 +22,18 @@ double wall_time_s();
 
 class FixCollector : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  /// keep: store the fixes (of `only_vehicle`, or all when empty) for write_csv().
-  FixCollector(bool keep, std::string only_vehicle);
+  /// keep: store the fixes (of `only_vehicle`, or all when empty) for write_csv(). With an outbox,
+  /// only the first fix answering an epoch this replay sent counts (a re-sent epoch is answered
+  /// again; a fix for an epoch it never sent is not its own); the outbox must outlive this object.
+  FixCollector(bool keep, std::string only_vehicle, Outbox* outbox = nullptr);
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
 
   /// Blocks until `count` fixes were received or timeout_s passed; the number received.
   std::size_t wait_for(std::size_t count, double timeout_s);
   std::size_t received() const;
+  /// Fixes not counted: repeated answers, or answers to epochs this replay did not send.
+  std::size_t ignored() const;
   /// Wall-clock time (wall_time_s) at which the last fix arrived, 0 before any.
   double last_arrival_s() const;
   std::map<std::string, std::size_t> per_vehicle() const;
@@ -39,6 +45,8 @@ class FixCollector : public eprosima::fastdds::dds::DataReaderListener {
  private:
   const bool keep_;
   const std::string only_vehicle_;
+  Outbox* const outbox_;
+  std::size_t ignored_ = 0;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::size_t received_ = 0;

@@ -16,6 +16,7 @@
 #include "common/split_list.hpp"
 #include "gnss/core/sat_id.hpp"
 #include "replay/ephemeris_feed.hpp"
+#include "replay/epoch_sender.hpp"
 #include "replay/fix_collector.hpp"
 #include "replay/fleet.hpp"
 #include "replay/injection.hpp"
@@ -38,11 +39,14 @@ struct ReplayArgs {
   std::string id_prefix = "veh";
   double wait_fixes_s = 10.0;
   double match_timeout_s = 10.0;
-  double settle_s = 0.5;  // after the ephemerides are acknowledged, before the first epoch
+  double settle_s = 0.5;
+  double retry_window_s = 120.0;  // a write may keep failing this long (server restarting) before giving up  // after the ephemerides are acknowledged, before the first epoch
   std::string out;
   std::string out_vehicle;
   std::string security_dir;         // DDS Security files (deploy/security/make-certs.sh), empty = off
   std::string identity = "fleet";  // whose certificate and permissions in security_dir
+  std::string interfaces;          // DDS network interfaces ("" = loopback, "all", addresses)
+  std::string partition;           // hidden: the epoch publisher's partitions instead of the vehicle ids
   // Hidden: rejection tests.
   std::string inject;
   int inject_count = 5;
@@ -100,12 +104,17 @@ int run_replay(const ReplayArgs& a) {
   auto vehicles = replay::make_vehicles(sources.size(), a.vehicles, a.id_prefix);
   std::fprintf(stderr, "replay: %zu vehicle(s) from %zu source file(s)\n", vehicles.size(), sources.size());
 
-  replay::FixCollector collector(!a.out.empty(), a.out_vehicle);
   std::vector<std::string> ids;
   ids.reserve(vehicles.size());
   for (const auto& v : vehicles) ids.push_back(v.id);
+  replay::Outbox outbox(ids);
+  replay::FixCollector collector(!a.out.empty(), a.out_vehicle, &outbox);
+  replay::ReplayDdsOptions dds_options;  // (security helper: interfaces / partitions are set here too)
+  dds_options.security = service::SecurityOptions{a.security_dir, a.identity};
+  dds_options.interfaces = a.interfaces;
+  dds_options.epoch_partitions = split_commas(a.partition);
   replay::ReplayParticipant participant(a.domain, ids, a.wait_fixes_s > 0.0 || !a.out.empty() ? &collector : nullptr,
-                                        service::SecurityOptions{a.security_dir, a.identity});
+                                        dds_options);
 
   const auto nav_files = split_commas(a.nav);
   if (!nav_files.empty()) {
@@ -139,6 +148,7 @@ int run_replay(const ReplayArgs& a) {
       phase_s[i] = interval_s * static_cast<double>(i) / static_cast<double>(vehicles.size());
   }
   replay::EpochMerge merge(sources, vehicles);
+  replay::EpochSender sender(participant, sources, vehicles, outbox, a.retry_window_s);
   ProgressBar bar("replay", merge.total());
   std::size_t published = 0;  // valid epochs
   std::size_t injected = 0;
@@ -161,14 +171,14 @@ int run_replay(const ReplayArgs& a) {
     const bool inject_here = inject != Injection::None && item.vehicle == 0 && item.epoch >= 10 &&
                              item.epoch % 2 == 0 && injected < static_cast<std::size_t>(a.inject_count);
     if (inject_here && inject == Injection::OutOfOrder) ++v.next_sequence;  // leaves a number unused below
-    service::to_dds(v.id, v.next_sequence++, sources[v.source].epochs[item.epoch], replay::wall_time_s(),
-                    sample);
-    if (!participant.write(sample)) throw std::runtime_error("DDS write failed for vehicle " + v.id);
+    const std::uint64_t seq = v.next_sequence++;
+    service::to_dds(v.id, seq, sources[v.source].epochs[item.epoch], replay::wall_time_s(), sample);
+    sender.send(item.vehicle, seq, item.epoch, sample);
     ++published;
     if (inject_here) {
       dds::GnssEpoch bad = replay::make_bad_sample(inject, sample, v.next_sequence);
       bad.sent_time_s(replay::wall_time_s());
-      if (!participant.write(bad)) throw std::runtime_error("DDS write failed (injected sample)");
+      sender.write_unkept(bad);
       ++injected;
     }
     bar.update(published);
@@ -185,7 +195,7 @@ int run_replay(const ReplayArgs& a) {
 
   // One fix per valid epoch is expected; receiving them all implies every epoch was delivered.
   if (a.wait_fixes_s > 0.0)
-    collector.wait_for(published, a.wait_fixes_s);
+    sender.wait_answers(a.wait_fixes_s);
   else if (!participant.wait_epochs_acknowledged(a.match_timeout_s))
     std::fprintf(stderr, "replay: warning: not every epoch was acknowledged within %s s\n",
                  seconds(a.match_timeout_s).c_str());
@@ -200,6 +210,10 @@ int run_replay(const ReplayArgs& a) {
   const double p99 = collector.latency_ms(0.99);
   std::printf("replay: fixes received %zu of %zu (lost %zu); latency epoch -> fix p50 %.2f ms, p99 %.2f ms\n",
               received, published, lost, p50, p99);
+  if (sender.resent() > 0 || sender.write_retries() > 0 || collector.ignored() > 0)
+    std::printf("replay: re-sent %llu epoch(s) to a new server, %llu write retries, %zu repeated or foreign fix(es) ignored\n",
+                static_cast<unsigned long long>(sender.resent()),
+                static_cast<unsigned long long>(sender.write_retries()), collector.ignored());
   const auto per_vehicle = collector.per_vehicle();
   if (vehicles.size() <= 10)
     for (const auto& v : vehicles) {
@@ -243,6 +257,9 @@ std::function<int()> add_replay_command(CLI::App& app) {
       ->capture_default_str();
   s->add_option("--settle", args->settle_s, "Seconds between the ephemerides and the first epoch")
       ->capture_default_str();
+  s->add_option("--retry-window", args->retry_window_s,
+                "Seconds a write may keep failing (server away) before the replay gives up")
+      ->capture_default_str();
   s->add_option("--out", args->out,
                 "Write the received fixes as CSV (solve's columns), by vehicle and sequence");
   s->add_option("--out-vehicle", args->out_vehicle, "Only this vehicle's fixes in --out");
@@ -250,10 +267,13 @@ std::function<int()> add_replay_command(CLI::App& app) {
                 "DDS Security: folder of deploy/security/make-certs.sh (CA, governance, certificates)");
   s->add_option("--identity", args->identity, "With --security: the certificate to use (fleet, a vehicle id)")
       ->capture_default_str();
+  s->add_option("--interfaces", args->interfaces,
+                "DDS network interfaces: IPv4 addresses, comma-separated, or all (default 127.0.0.1; docs/security.md)");
   // Hidden options for the rejection tests (docs/replay.md).
   s->add_option("--inject", args->inject, "duplicate | out-of-order | nan | bad-id | future")->group("");
   s->add_option("--inject-count", args->inject_count, "Bad samples to inject")->group("");
   s->add_option("--limit", args->limit, "Epochs per vehicle (0 = all)")->group("");
+  s->add_option("--partition", args->partition, "Epoch publisher partitions instead of the vehicle ids")->group("");
   return [args] { return run_replay(*args); };
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -126,45 +127,79 @@ void ReplayParticipant::Deleter::operator()(fdds::DomainParticipant* p) const {
 }
 
 ReplayParticipant::ReplayParticipant(int domain, const std::vector<std::string>& vehicle_ids,
-                                     fdds::DataReaderListener* fix_listener,
-                                     const service::SecurityOptions& security) {
+                                     fdds::DataReaderListener* fix_listener, const ReplayDdsOptions& options)
+    : security_(options.security) {
   const std::size_t vehicles = vehicle_ids.size();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos pq = factory->get_default_participant_qos();
-  (void)security;  // TODO(security helper): service::apply_security(security, pq)
+  const std::string transports = service::apply_interfaces(options.interfaces, domain, pq);
+  service::apply_security(options.security, pq);
+  std::fprintf(stderr, "replay: %s%s\nreplay: DDS transports: %s\n", options.security.enabled() ? "" : "warning: ",
+               service::security_mode_message(options.security, domain).c_str(), transports.c_str());
   participant_.reset(factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq));
   if (!participant_)
-    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
+                             (options.security.enabled()
+                                  ? " with identity " + options.security.identity +
+                                        " (certificate, key, governance or permissions rejected: see the Fast "
+                                        "DDS SECURITY errors above; docs/security.md)"
+                                  : std::string()));
   auto& p = *participant_;
   // TypeSupport takes ownership of the type object it is given (the Fast DDS API's convention).
   fdds::Topic* epochs = make_topic(p, kEpochTopic, fdds::TypeSupport(new dds::GnssEpochPubSubType()));
-  fdds::Topic* ephemerides =
-      make_topic(p, kEphemerisTopic, fdds::TypeSupport(new dds::BroadcastEphemerisPubSubType()));
-  fdds::Topic* iono =
-      make_topic(p, kIonosphereTopic, fdds::TypeSupport(new dds::IonosphereCoefficientsPubSubType()));
-  fdds::Publisher* pub = p.create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  if (!pub) throw std::runtime_error("cannot create a DDS publisher");
-  // TODO(security helper): the epoch writer in its own publisher whose partitions are the vehicle ids.
-  epoch_writer_ = pub->create_datawriter(epochs, epoch_writer_qos(*pub, vehicles), &epoch_matches_,
-                                         fdds::StatusMask::publication_matched());
-  ephemeris_writer_ = pub->create_datawriter(ephemerides, ephemeris_writer_qos(*pub));
-  iono_writer_ = pub->create_datawriter(iono, ephemeris_writer_qos(*pub));
-  if (!epoch_writer_ || !ephemeris_writer_ || !iono_writer_)
-    throw std::runtime_error("cannot create DDS writers");
+  ephemeris_topic_ = make_topic(p, kEphemerisTopic, fdds::TypeSupport(new dds::BroadcastEphemerisPubSubType()));
+  iono_topic_ = make_topic(p, kIonosphereTopic, fdds::TypeSupport(new dds::IonosphereCoefficientsPubSubType()));
+  // Epochs: a publisher of their own, one partition per vehicle id (or the test override).
+  fdds::PublisherQos epoch_pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  const auto& partitions = options.epoch_partitions.empty() ? vehicle_ids : options.epoch_partitions;
+  for (const auto& id : partitions) epoch_pub_qos.partition().push_back(id.c_str());
+  fdds::Publisher* epoch_pub = p.create_publisher(epoch_pub_qos);
+  if (!epoch_pub) throw std::runtime_error("cannot create the DDS epoch publisher");
+  epoch_writer_ = epoch_pub->create_datawriter(epochs, epoch_writer_qos(*epoch_pub, vehicles), &epoch_matches_,
+                                               fdds::StatusMask::publication_matched());
+  if (!epoch_writer_) {
+    std::string names;
+    for (std::size_t i = 0; i < partitions.size() && i < 4; ++i) names += (i ? "," : "") + partitions[i];
+    if (partitions.size() > 4) names += ",... (" + std::to_string(partitions.size()) + ")";
+    throw std::runtime_error("cannot create the GnssEpoch writer in partition(s) " + names + refused("publish epochs there"));
+  }
+  publisher_ = p.create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  if (!publisher_) throw std::runtime_error("cannot create a DDS publisher");
   if (fix_listener) {
     fdds::Topic* fixes = make_topic(p, kFixTopic, fdds::TypeSupport(new dds::PositionFixPubSubType()));
     fdds::Subscriber* sub = p.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (!sub) throw std::runtime_error("cannot create a DDS subscriber");
     fix_reader_ = sub->create_datareader(fixes, fix_reader_qos(*sub, vehicles), fix_listener);
-    if (!fix_reader_) throw std::runtime_error("cannot create the PositionFix reader");
+    if (!fix_reader_) throw std::runtime_error("cannot create the PositionFix reader" + refused("read fixes") +
+                                               (security_.enabled() ? " (--wait-fixes 0 without --out does not read them)" : ""));
   }
+}
+
+std::string ReplayParticipant::refused(const std::string& what) const {
+  if (!security_.enabled()) return "";
+  return ": refused by access control, identity " + security_.identity + " may not " + what + " (its permissions, " +
+         security_.dir + "/" + security_.identity + ".permissions.p7s)";
+}
+
+void ReplayParticipant::ensure_ephemeris_writers() {
+  if (ephemeris_writer_ && iono_writer_) return;
+  if (!ephemeris_writer_) ephemeris_writer_ = publisher_->create_datawriter(ephemeris_topic_, ephemeris_writer_qos(*publisher_));
+  if (!ephemeris_writer_) throw std::runtime_error("cannot create the BroadcastEphemeris writer" + refused("publish ephemerides (leave out --nav)"));
+  if (!iono_writer_) iono_writer_ = publisher_->create_datawriter(iono_topic_, ephemeris_writer_qos(*publisher_));
+  if (!iono_writer_) throw std::runtime_error("cannot create the Ionosphere writer" + refused("publish ionosphere coefficients (leave out --nav)"));
 }
 
 ReplayParticipant::~ReplayParticipant() = default;
 
 bool ReplayParticipant::write(dds::GnssEpoch& sample) { return epoch_writer_->write(&sample); }
-bool ReplayParticipant::write(dds::BroadcastEphemeris& sample) { return ephemeris_writer_->write(&sample); }
-bool ReplayParticipant::write(dds::IonosphereCoefficients& sample) { return iono_writer_->write(&sample); }
+bool ReplayParticipant::write(dds::BroadcastEphemeris& sample) {
+  ensure_ephemeris_writers();
+  return ephemeris_writer_->write(&sample);
+}
+bool ReplayParticipant::write(dds::IonosphereCoefficients& sample) {
+  ensure_ephemeris_writers();
+  return iono_writer_->write(&sample);
+}
 
 namespace {
 bool writer_matched(fdds::DataWriter* w) {
@@ -177,7 +212,8 @@ bool ReplayParticipant::wait_epoch_reader(double timeout_s) const {
   return wait_for(timeout_s, [this] { return writer_matched(epoch_writer_); });
 }
 
-bool ReplayParticipant::wait_ephemeris_reader(double timeout_s) const {
+bool ReplayParticipant::wait_ephemeris_reader(double timeout_s) {
+  ensure_ephemeris_writers();
   return wait_for(timeout_s, [this] { return writer_matched(ephemeris_writer_); });
 }
 
@@ -194,6 +230,7 @@ bool ReplayParticipant::wait_epochs_acknowledged(double timeout_s) {
 }
 
 bool ReplayParticipant::wait_ephemerides_acknowledged(double timeout_s) {
+  if (!ephemeris_writer_ || !iono_writer_) return true;  // nothing published
   return ephemeris_writer_->wait_for_acknowledgments(duration(timeout_s)) == ReturnCode::RETCODE_OK &&
          iono_writer_->wait_for_acknowledgments(duration(timeout_s)) == ReturnCode::RETCODE_OK;
 }

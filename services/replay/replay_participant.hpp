@@ -10,8 +10,10 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,16 +27,25 @@ inline constexpr const char* kEphemerisTopic = "urbantoll/BroadcastEphemeris";
 inline constexpr const char* kIonosphereTopic = "urbantoll/Ionosphere";
 inline constexpr const char* kFixTopic = "urbantoll/PositionFix";
 
+/// How the replay's participant joins DDS (docs/security.md).
+struct ReplayDdsOptions {
+  service::SecurityOptions security;          // empty dir = unsecured (a warning is logged)
+  std::string interfaces;                     // service::apply_interfaces: "" = loopback, "all", addresses
+  std::vector<std::string> epoch_partitions;  // the epoch publisher's partitions; empty = the vehicle ids
+};
+
 class ReplayParticipant {
  public:
-  /// Creates the participant on `domain` with every writer, the epoch writer sized for the
-  /// vehicles and publishing in one partition per vehicle id (the server accepts an epoch only from
-  /// a writer whose partitions name its vehicle; with DDS Security the permissions say which
-  /// partitions an identity may use); the fix reader calls `fix_listener` (which must outlive this
-  /// object) and is created only if it is not null.
+  /// Creates the participant on `domain` with the epoch writer, sized for the vehicles, in a
+  /// publisher of its own whose partitions are the vehicle ids, one per vehicle (the server
+  /// accepts an epoch only from a writer whose partitions name its vehicle; with DDS Security the
+  /// permissions say which partitions an identity may use). The fix reader calls `fix_listener`
+  /// (which must outlive this object) and is created only if it is not null. The ephemeris and
+  /// ionosphere writers are created on first use (wait_ephemeris_reader or write), so an identity
+  /// that may not publish them (a vehicle) can still publish epochs. Throws std::runtime_error
+  /// when an entity cannot be created, naming the permission that refused it under security.
   ReplayParticipant(int domain, const std::vector<std::string>& vehicle_ids,
-                    eprosima::fastdds::dds::DataReaderListener* fix_listener,
-                    const service::SecurityOptions& security = {});
+                    eprosima::fastdds::dds::DataReaderListener* fix_listener, const ReplayDdsOptions& options = {});
   ~ReplayParticipant();
   ReplayParticipant(const ReplayParticipant&) = delete;
   ReplayParticipant& operator=(const ReplayParticipant&) = delete;
@@ -45,7 +56,7 @@ class ReplayParticipant {
 
   /// Waits until the epoch / ephemeris writers and the fix reader have a match; false on timeout.
   bool wait_epoch_reader(double timeout_s) const;
-  bool wait_ephemeris_reader(double timeout_s) const;
+  bool wait_ephemeris_reader(double timeout_s);
   bool wait_fix_writer(double timeout_s) const;
   /// Waits until every matched reader acknowledged what was written; false on timeout.
   bool wait_epochs_acknowledged(double timeout_s);
@@ -73,6 +84,13 @@ class ReplayParticipant {
   std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, Deleter> participant_;
   // Entities below are owned by the participant (deleted with its contained entities).
   eprosima::fastdds::dds::DataWriter* epoch_writer_ = nullptr;
+  /// Creates the ephemeris and ionosphere writers if not yet done.
+  void ensure_ephemeris_writers();
+  std::string refused(const std::string& what) const;
+  service::SecurityOptions security_;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;  // ephemerides and ionosphere
+  eprosima::fastdds::dds::Topic* ephemeris_topic_ = nullptr;
+  eprosima::fastdds::dds::Topic* iono_topic_ = nullptr;
   eprosima::fastdds::dds::DataWriter* ephemeris_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* iono_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* fix_reader_ = nullptr;

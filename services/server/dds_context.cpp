@@ -97,20 +97,39 @@ DdsContext::DdsContext(const DdsContextOptions& options) {
   const bool profiles = !profile_file.empty();
   if (profiles && factory->load_XML_profiles_file(profile_file) != RC::RETCODE_OK)
     throw std::runtime_error("DDS: cannot load XML profiles " + profile_file);
-  // TODO(security helper): apply service::apply_security(options.security, qos) in both branches.
   // The listener gets discovery events only (those are not masked); no status of the contained
   // entities falls through to it.
   const fdds::StatusMask mask = fdds::StatusMask::none();
+  fdds::DomainParticipantQos pq;
   if (profiles) {
-    participant_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain),
-                                                            kParticipantProfile, options.listener, mask);
+    if (factory->get_participant_qos_from_profile(kParticipantProfile, pq) != RC::RETCODE_OK)
+      throw std::runtime_error(std::string("DDS: no participant profile ") + kParticipantProfile + " in " +
+                               profile_file);
   } else {
     // Start from the factory's default QoS, which honours FASTRTPS_DEFAULT_PROFILES_FILE (copying
     // PARTICIPANT_QOS_DEFAULT would skip it: Cyclone interop on loopback needs that profile).
-    fdds::DomainParticipantQos pq = factory->get_default_participant_qos();
+    pq = factory->get_default_participant_qos();
     pq.name("urbantoll-serve");
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq, options.listener, mask);
+    // Vehicles notice a dead server within this lease (Fast DDS's default is 20 s): their
+    // reliable writers stop waiting for its acknowledgments and re-send to its successor sooner.
+    pq.wire_protocol().builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(5, 0);
+    pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+        eprosima::fastrtps::Duration_t(1, 0);
   }
+  // Network interfaces (default loopback unless a profile chose the transports) and security
+  // are added to the QoS of either branch; the other values stay the profile's or the defaults.
+  const std::string transports = service::apply_interfaces(options.interfaces, domain, pq);
+  service::apply_security(options.security, pq);
+  if (options.security.enabled())
+    spdlog::info("{}", service::security_mode_message(options.security, domain));
+  else
+    spdlog::warn("{}", service::security_mode_message(options.security, domain));
+  spdlog::info("DDS transports: {}", transports);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq, options.listener, mask);
+  if (!participant_ && options.security.enabled())
+    throw std::runtime_error("DDS: cannot create the secure participant of identity " + options.security.identity +
+                             " (certificate, key, governance or permissions rejected: see the Fast DDS "
+                             "SECURITY errors above; docs/security.md)");
   check(participant_, "participant");
   try {
     fdds::Topic* epochs = make_topic(participant_, kEpochTopic, type_support<dds::GnssEpochPubSubType>());
@@ -120,14 +139,24 @@ DdsContext::DdsContext(const DdsContextOptions& options) {
         make_topic(participant_, kIonosphereTopic, type_support<dds::IonosphereCoefficientsPubSubType>());
     fdds::Topic* fixes = make_topic(participant_, kFixTopic, type_support<dds::PositionFixPubSubType>());
     subscriber_ = check(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "subscriber");
+    // Epochs come from writers in vehicle partitions (a vehicle's own id, a fleet's ids) and from
+    // writers in no partition (the unsecured demo, the Cyclone DDS publisher). Fast DDS 2.9 (EDP
+    // partition matching) matches a writer without partitions only to a reader holding the empty
+    // partition "", and "*" matches every named partition (fnmatch, both ways) but not the
+    // default one: the epoch reader's subscriber has both. The ephemeris and ionosphere readers
+    // stay in the default partition (the server's permissions grant them there only).
+    fdds::SubscriberQos epoch_sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    epoch_sub_qos.partition().push_back("");
+    epoch_sub_qos.partition().push_back("*");
+    fdds::Subscriber* epoch_subscriber = check(participant_->create_subscriber(epoch_sub_qos), "epoch subscriber");
     publisher_ = check(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "publisher");
     if (profiles) {
-      epoch_reader_ = subscriber_->create_datareader_with_profile(epochs, kEpochReaderProfile);
+      epoch_reader_ = epoch_subscriber->create_datareader_with_profile(epochs, kEpochReaderProfile);
       ephemeris_reader_ = subscriber_->create_datareader_with_profile(ephs, kEphemerisReaderProfile);
       iono_reader_ = subscriber_->create_datareader_with_profile(iono, kIonosphereReaderProfile);
       fix_writer_ = publisher_->create_datawriter_with_profile(fixes, kFixWriterProfile);
     } else {
-      epoch_reader_ = subscriber_->create_datareader(epochs, epoch_reader_qos(options.max_vehicles));
+      epoch_reader_ = epoch_subscriber->create_datareader(epochs, epoch_reader_qos(options.max_vehicles));
       ephemeris_reader_ = subscriber_->create_datareader(ephs, ephemeris_reader_qos());
       iono_reader_ = subscriber_->create_datareader(iono, ephemeris_reader_qos());
       fix_writer_ = publisher_->create_datawriter(fixes, fix_writer_qos());

@@ -1,132 +1,197 @@
 #include "server/epoch_processor.hpp"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "common/dds_convert.hpp"
 #include "gnss/solver/measurement_builder.hpp"
+#include "server/fix_record.hpp"
 
 namespace urbantoll::server {
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+using service::EpochRejection;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-double wall_clock_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+/// The server's clock on the GPS scale (seconds since 1980-01-06; leap seconds ignored: 18 s
+/// are nothing against a window of hours).
+double gps_now_s() {
+  constexpr double kUnixToGps_s = 315964800.0;
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() -
+         kUnixToGps_s;
 }
 
-store::FixRecord to_record(const dds::PositionFix& f, const gnss::Fix& fix) {
-  store::FixRecord r;
-  r.vehicle = f.vehicle_id().to_string();
-  r.seq = f.sequence_number();
-  r.week = f.gps_week();
-  r.tow = f.gps_tow_s();
-  r.x = f.x_m();
-  r.y = f.y_m();
-  r.z = f.z_m();
-  r.lat = f.lat_deg();
-  r.lon = f.lon_deg();
-  r.h = f.height_m();
-  r.status = gnss::to_string(fix.status);
-  r.mode = gnss::to_string(fix.mode);
-  r.hpl = fix.hpl_m;
-  r.vpl = fix.vpl_m;
-  r.nsat = fix.satellites_used;
-  r.excluded = f.excluded().to_string();
-  return r;
-}
+/// A shard releases memory to the system after an eviction sweep that freed at least this many
+/// vehicles (~3 KB each): glibc keeps freed heap at its peak otherwise.
+constexpr std::size_t kTrimAfterEvictions = 256;
 
 }  // namespace
 
-void EpochProcessor::reject(service::EpochRejection r, const dds::GnssEpoch& s) {
+void EpochProcessor::reject(EpochRejection r, const dds::GnssEpoch& s) {
   ctx_.metrics->reject(r);
   ctx_.log->log(r, s.vehicle_id().to_string(), s.sequence_number());
 }
 
-bool EpochProcessor::in_time_window(double t) {
-  std::atomic<double>& newest = *ctx_.newest_gps_s;
-  double n = newest.load(std::memory_order_relaxed);
-  if (n != 0.0 && std::fabs(t - n) > ctx_.time_window_s) return false;
-  while (t > n && !newest.compare_exchange_weak(n, t, std::memory_order_relaxed)) {
-  }
-  return true;
-}
-
-void EpochProcessor::tick(std::chrono::steady_clock::time_point now) {
+void EpochProcessor::tick(Clock::time_point now) {
   if (ctx_.idle_timeout_s <= 0) return;
   // Sweep a tenth of the timeout apart (at least a second): a vehicle leaves at most 10 % late.
-  const auto timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(ctx_.idle_timeout_s));
-  if (now - last_sweep_ <
-      std::max<std::chrono::steady_clock::duration>(timeout / 10, std::chrono::seconds(1)))
-    return;
+  const auto timeout =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ctx_.idle_timeout_s));
+  if (now - last_sweep_ < std::max<Clock::duration>(timeout / 10, std::chrono::seconds(1))) return;
   last_sweep_ = now;
-  const std::size_t n = vehicles_.evict_idle(now - timeout, [this](const std::string& id) {
-    ctx_.publisher->forget(id);  // frees the fix writer's instance of that vehicle
-  });
-  if (n > 0) ctx_.metrics->vehicles_evicted.fetch_add(n, std::memory_order_relaxed);
+  const std::size_t n =
+      vehicles_.evict_idle(now - timeout, [this](const std::string& id, const VehicleState& v) {
+        if (v.has_fix_instance)
+          ctx_.publisher->forget(id);  // frees the fix writer's instance of that vehicle
+      });
+  if (n == 0) return;
+  ctx_.metrics->vehicles_evicted.fetch_add(n, std::memory_order_relaxed);
+  ctx_.vehicles_tracked->fetch_sub(n, std::memory_order_relaxed);
+  if (n >= kTrimAfterEvictions) malloc_trim(0);
+}
+
+EpochRejection EpochProcessor::check_time() const {
+  // Absolute bound: no receiver reports a time far in the server's future. (The lower bounds,
+  // GPS week >= 1024 and a stamp >= 0, are checked with the sample in service::from_dds.)
+  const double latest_s = gps_now_s() + ctx_.time_window_s;
+  if (epoch_.gps_time_valid)
+    return service::gps_seconds(epoch_.time) > latest_s ? EpochRejection::TimeOutOfWindow
+                                                        : EpochRejection::None;
+  return epoch_.stamp_s > latest_s ? EpochRejection::BadTime : EpochRejection::None;
+}
+
+EpochRejection EpochProcessor::check_writer(const EpochItem& item, const std::string& id,
+                                            VehicleState* v) const {
+  // A writer naming partitions speaks only for the vehicles it names (with DDS Security the
+  // permissions bound its partitions to its certificate); without partitions (unsecured mode),
+  // for a vehicle no other live writer speaks for.
+  const WriterDirectory::Partitions p = ctx_.writers->names(item.writer, id);
+  if (p == WriterDirectory::Partitions::NotNamed) return EpochRejection::WriterMismatch;
+  if (ctx_.secure && p != WriterDirectory::Partitions::Named) return EpochRejection::WriterMismatch;
+  if (v && v->writer != item.writer && v->writer != WriterKey{} && ctx_.writers->alive(v->writer))
+    return EpochRejection::WriterMismatch;
+  return EpochRejection::None;
+}
+
+EpochRejection EpochProcessor::check_order(const VehicleState* v, std::uint64_t seq, Clock::time_point now,
+                                           Order& order) const {
+  if (!v) {
+    order = Order::First;
+    return EpochRejection::None;
+  }
+  // Time orders the epochs; the sequence number only names them (it restarts when a unit reboots).
+  if (epoch_.time == v->last_time)
+    return seq < v->last_seq ? EpochRejection::OutOfOrder : EpochRejection::Duplicate;
+  const double ahead_s = epoch_.time - v->last_time;
+  const double elapsed_s = std::chrono::duration<double>(now - v->last_time_at).count();
+  if (ahead_s > elapsed_s + ctx_.time_window_s || -ahead_s > ctx_.time_window_s)
+    return EpochRejection::TimeOutOfWindow;
+  order = ahead_s > 0 ? Order::Newer : Order::Late;
+  return EpochRejection::None;
+}
+
+VehicleState& EpochProcessor::admit(const std::string& id, VehicleState* v, const EpochItem& item,
+                                    Order order) {
+  if (!v) {
+    v = &vehicles_.create(id);
+    ctx_.vehicles_tracked->fetch_add(1, std::memory_order_relaxed);
+  }
+  const std::uint64_t seq = item.sample.sequence_number();
+  if (order == Order::Newer && seq <= v->last_seq)
+    ctx_.metrics->sequence_restarts.fetch_add(1, std::memory_order_relaxed);
+  if (order == Order::Late) ctx_.metrics->epochs_late.fetch_add(1, std::memory_order_relaxed);
+  if (order != Order::Late) {
+    v->last_seq = seq;
+    v->last_time = epoch_.time;
+    v->last_time_at = item.taken;
+  }
+  v->writer = item.writer;
+  v->last_seen = item.taken;
+  return *v;
+}
+
+gnss::Fix EpochProcessor::solve(VehicleState& v, Order order, const gnss::NavStore& nav) {
+  const bool iono = nav.gps_klobuchar.valid || nav.beidou_klobuchar.valid;
+  gnss::PositionEngineOptions o = ctx_.engine_options;
+  if (!o.wls.gps_klobuchar.valid) o.wls.gps_klobuchar = nav.gps_klobuchar;
+  if (!o.wls.beidou_klobuchar.valid) o.wls.beidou_klobuchar = nav.beidou_klobuchar;
+  gnss::MeasurementSet ms;
+  gnss::BuildCounters c;
+  gnss::build_measurements(epoch_, &nav, ctx_.engine_options.build, ms, &c);
+  if (c.input > 0 && c.no_ephemeris == c.input)
+    ctx_.metrics->epochs_without_ephemeris.fetch_add(1, std::memory_order_relaxed);
+  const double doy = epoch_.gps_time_valid ? gnss::day_of_year(epoch_.time) : 180.0;
+  gnss::Fix fix;
+  if (order == Order::Late) {
+    // An epoch older than the vehicle's newest (re-sent after a restart) cannot enter its tracking
+    // filter: a single-epoch engine positions it, the vehicle's filter is left as it is.
+    if (o.mode == gnss::SolveMode::Track) o.mode = gnss::SolveMode::Robust;
+    gnss::PositionEngine late(std::move(o), nullptr, ctx_.thresholds);
+    fix = late.solve_measurements(ms, epoch_.time, doy);
+  } else {
+    if (!v.engine || (iono && !v.engine_has_iono)) {
+      // Built without a NavStore: measurements are built here on the snapshot of this epoch, so an
+      // engine never holds a pointer to a snapshot that may be replaced.
+      v.engine = std::make_unique<gnss::PositionEngine>(std::move(o), nullptr, ctx_.thresholds);
+      v.engine_has_iono = iono;
+    }
+    fix = v.engine->solve_measurements(ms, epoch_.time, doy);
+  }
+  fix.stamp_s = epoch_.stamp_s;
+  fix.gps_time_valid = epoch_.gps_time_valid;
+  fix.satellites_in = static_cast<int>(epoch_.sats.size());
+  return fix;
+}
+
+void EpochProcessor::store(const std::string& id, const dds::GnssEpoch& s, VehicleState& v,
+                           const gnss::Fix& fix) {
+  // Published by the store once committed (serve_command): a fix a vehicle receives is stored.
+  dds::PositionFix out;
+  service::to_dds(id, s.sequence_number(), fix, s.sent_time_s(), out);
+  ctx_.store->append(to_record(out, store_time_ns(epoch_)));
+  v.has_fix_instance = true;
 }
 
 void EpochProcessor::process(EpochItem& item) {
-  using service::EpochRejection;
   ServerMetrics& m = *ctx_.metrics;
   m.queue_wait.observe(seconds_since(item.taken));
   const dds::GnssEpoch& s = item.sample;
+  const Clock::time_point now = item.taken;
   if (const EpochRejection r = service::from_dds(s, epoch_); r != EpochRejection::None) return reject(r, s);
+  if (const EpochRejection r = check_time(); r != EpochRejection::None) return reject(r, s);
 
   const std::string id = s.vehicle_id().to_string();
   if (!ctx_.admission->admits(id)) return reject(EpochRejection::UnknownVehicle, s);
-  VehicleState& v = vehicles_.get(id);
-  v.last_seen = item.taken;
-  const std::uint64_t seq = s.sequence_number();
-  if (v.has_seq && seq == v.last_seq) return reject(EpochRejection::Duplicate, s);
-  if (v.has_seq && seq < v.last_seq) return reject(EpochRejection::OutOfOrder, s);
-  if (epoch_.gps_time_valid && !in_time_window(service::gps_seconds(epoch_.time)))
-    return reject(EpochRejection::TimeOutOfWindow, s);
-  // The tracking filter needs time to advance (PositionEngine::solve refuses the same way).
-  if (v.has_time && !(epoch_.time > v.last_time))
-    return reject(epoch_.time == v.last_time ? EpochRejection::Duplicate : EpochRejection::OutOfOrder, s);
-  v.has_seq = true;
-  v.last_seq = seq;
-  v.has_time = true;
-  v.last_time = epoch_.time;
+  VehicleState* known = vehicles_.find(id);
+  if (!known && ctx_.vehicles_tracked->load(std::memory_order_relaxed) >= ctx_.max_vehicles)
+    return reject(EpochRejection::VehicleLimit, s);
+  if (const EpochRejection r = check_writer(item, id, known); r != EpochRejection::None) return reject(r, s);
+  Order order = Order::First;
+  if (const EpochRejection r = check_order(known, s.sequence_number(), now, order); r != EpochRejection::None)
+    return reject(r, s);
 
-  const auto t_solve = std::chrono::steady_clock::now();
+  const auto t_solve = Clock::now();
   // Ephemerides that arrived before this epoch are visible to it: a pending update is published
   // now rather than at the next periodic snapshot (an epoch that follows its ephemerides on the
   // wire must not be solved without them).
   ctx_.ephemerides->publish_if_due(true);
   const std::shared_ptr<const gnss::NavStore> nav = ctx_.ephemerides->current();
-  const bool iono = nav->gps_klobuchar.valid || nav->beidou_klobuchar.valid;
-  if (!v.engine || (iono && !v.engine_has_iono)) {
-    // Built without a NavStore: measurements are built here on the snapshot of this epoch, so an
-    // engine never holds a pointer to a snapshot that may be replaced.
-    gnss::PositionEngineOptions o = ctx_.engine_options;
-    if (!o.wls.gps_klobuchar.valid) o.wls.gps_klobuchar = nav->gps_klobuchar;
-    if (!o.wls.beidou_klobuchar.valid) o.wls.beidou_klobuchar = nav->beidou_klobuchar;
-    v.engine = std::make_unique<gnss::PositionEngine>(std::move(o), nullptr, ctx_.thresholds);
-    v.engine_has_iono = iono;
-  }
-  gnss::MeasurementSet ms;
-  gnss::BuildCounters c;
-  gnss::build_measurements(epoch_, nav.get(), ctx_.engine_options.build, ms, &c);
-  if (c.input > 0 && c.no_ephemeris == c.input)
-    m.epochs_without_ephemeris.fetch_add(1, std::memory_order_relaxed);
-  gnss::Fix fix = v.engine->solve_measurements(
-      ms, epoch_.time, epoch_.gps_time_valid ? gnss::day_of_year(epoch_.time) : 180.0);
-  fix.stamp_s = epoch_.stamp_s;
-  fix.gps_time_valid = epoch_.gps_time_valid;
-  fix.satellites_in = static_cast<int>(epoch_.sats.size());
-  m.solve.observe(seconds_since(t_solve));
+  const SenderPositions sender = check_sender_positions(epoch_, *nav, nullptr);
+  if (sender == SenderPositions::Implausible) return reject(EpochRejection::ImplausibleSatellite, s);
 
-  dds::PositionFix out;
-  service::to_dds(id, seq, fix, s.sent_time_s(), out);
-  ctx_.publisher->publish(out);
-  ctx_.store->append(to_record(out, fix));
-  if (s.sent_time_s() > 0) m.end_to_end.observe(wall_clock_s() - s.sent_time_s());
+  VehicleState& v = admit(id, known, item, order);
+  gnss::Fix fix = solve(v, order, *nav);
+  if (apply_sender_position_policy(sender, ctx_.trust_sender_positions, fix))
+    m.sender_positions_capped.fetch_add(1, std::memory_order_relaxed);
+  m.solve.observe(seconds_since(t_solve));
+  store(id, s, v, fix);
 }
 
 }  // namespace urbantoll::server

@@ -1,5 +1,6 @@
-// What a shard worker does with one epoch: validate (service::from_dds), admission, sequence and
-// time checks, solve with the vehicle's engine on the current ephemeris snapshot, publish, store.
+// What a shard worker does with one epoch: validate (service::from_dds), admission (allow-list,
+// writer, vehicle limit), time and order checks per vehicle, solve on the current ephemeris
+// snapshot, then hand the fix to the store (it is published once committed).
 #pragma once
 
 #include <atomic>
@@ -12,9 +13,11 @@
 #include "server/fix_publisher.hpp"
 #include "server/metrics.hpp"
 #include "server/rejection_log.hpp"
+#include "server/sender_positions.hpp"
 #include "server/shard_pool.hpp"
 #include "server/vehicle_allow_list.hpp"
 #include "server/vehicle_registry.hpp"
+#include "server/writer_directory.hpp"
 #include "tolling/store/fix_store.hpp"
 
 namespace urbantoll::server {
@@ -23,15 +26,21 @@ namespace urbantoll::server {
 struct ProcessingContext {
   gnss::PositionEngineOptions engine_options;
   std::shared_ptr<const gnss::IntegrityThresholds> thresholds;
+  /// Epoch times later than the server clock plus this, or jumping ahead of their vehicle's last
+  /// epoch by more than the server time elapsed plus this, are refused.
   double time_window_s = 86400.0;
-  double idle_timeout_s = 600.0;  // vehicles silent this long are evicted (0 = never)
+  double idle_timeout_s = 600.0;        // vehicles silent this long are evicted (0 = never)
+  std::size_t max_vehicles = 200000;    // new vehicles beyond this are refused (vehicle_limit)
+  bool secure = false;                  // DDS Security on: a writer must name the vehicle in its partitions
+  bool trust_sender_positions = false;  // unverifiable sender-supplied satellite positions not capped
   const VehicleAdmission* admission = nullptr;
+  const WriterDirectory* writers = nullptr;
   ServerMetrics* metrics = nullptr;
   EphemerisBook* ephemerides = nullptr;
   FixPublisher* publisher = nullptr;
   store::FixStore* store = nullptr;
   RejectionLog* log = nullptr;
-  std::atomic<double>* newest_gps_s = nullptr;  // newest accepted epoch time, GPS seconds (0 = none)
+  std::atomic<std::size_t>* vehicles_tracked = nullptr;  // over all shards
 };
 
 class EpochProcessor {
@@ -43,8 +52,17 @@ class EpochProcessor {
   const VehicleRegistry& vehicles() const { return vehicles_; }
 
  private:
+  /// How an epoch stands against its vehicle's history.
+  enum class Order { First, Newer, Late };
+
   void reject(service::EpochRejection r, const dds::GnssEpoch& s);
-  bool in_time_window(double t_gps_s);
+  service::EpochRejection check_time() const;
+  service::EpochRejection check_writer(const EpochItem& item, const std::string& id, VehicleState* v) const;
+  service::EpochRejection check_order(const VehicleState* v, std::uint64_t seq,
+                                      std::chrono::steady_clock::time_point now, Order& order) const;
+  VehicleState& admit(const std::string& id, VehicleState* v, const EpochItem& item, Order order);
+  gnss::Fix solve(VehicleState& v, Order order, const gnss::NavStore& nav);
+  void store(const std::string& id, const dds::GnssEpoch& s, VehicleState& v, const gnss::Fix& fix);
 
   const ProcessingContext& ctx_;
   VehicleRegistry vehicles_;

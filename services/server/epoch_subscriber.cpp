@@ -1,7 +1,11 @@
 #include "server/epoch_subscriber.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <cstring>
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 namespace urbantoll::server {
 
@@ -27,6 +31,26 @@ double EpochSubscriber::active_seconds() const {
   return static_cast<double>(last_ns_.load() - first_ns_.load()) * 1e-9;
 }
 
+void EpochSubscriber::count_dds_rejections() {
+  // Samples the reader refused (its instance limit: more vehicles than it has room for) never
+  // reach take(): counted and logged here, not lost in silence.
+  fdds::SampleRejectedStatus st;
+  if (reader_->get_sample_rejected_status(st) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) return;
+  if (st.total_count_change == 0) return;
+  metrics_.dds_samples_rejected.fetch_add(st.total_count_change, std::memory_order_relaxed);
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_rejection_log_ < std::chrono::seconds(1)) return;
+  last_rejection_log_ = now;
+  spdlog::error(
+      "DDS epoch reader refused {} sample(s) ({} in all; last reason: {}): more vehicles than its "
+      "{} instances (see --max-vehicles)",
+      st.total_count_change, st.total_count,
+      st.last_reason == fdds::REJECTED_BY_INSTANCES_LIMIT ? "instances limit"
+      : st.last_reason == fdds::REJECTED_BY_SAMPLES_LIMIT ? "samples limit"
+                                                          : "samples per instance limit",
+      reader_->get_qos().resource_limits().max_instances);
+}
+
 void EpochSubscriber::run() {
   // Taken in batches with loans: each take walks the reader history (Fast DDS 2.9), so one
   // sample per call fell behind at a few thousand epochs/s and the history grew.
@@ -34,6 +58,7 @@ void EpochSubscriber::run() {
   fdds::SampleInfoSeq infos;
   while (!stopping_.load()) {
     signal_.wait_for(std::chrono::milliseconds(200));
+    count_dds_rejections();
     while (!stopping_.load()) {
       if (reader_->take(data, infos, 512) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) break;
       const auto taken = std::chrono::steady_clock::now();
@@ -49,6 +74,7 @@ void EpochSubscriber::run() {
         EpochItem item;
         item.sample = data[i];
         item.taken = taken;
+        std::memcpy(item.writer.data(), infos[i].publication_handle.value, item.writer.size());
         open = pool_.push(std::move(item));
       }
       reader_->return_loan(data, infos);

@@ -30,6 +30,7 @@ class EpochSubscriber {
 
  private:
   void run();
+  void count_dds_rejections();
 
   eprosima::fastdds::dds::DataReader* reader_;
   ShardPool& pool_;
@@ -38,6 +39,7 @@ class EpochSubscriber {
   std::atomic<std::int64_t> first_ns_{0}, last_ns_{0};  // steady clock, valid samples
   DataSignal signal_;
   std::atomic<bool> stopping_{false};
+  std::chrono::steady_clock::time_point last_rejection_log_{};
   std::thread thread_;
 };
 

@@ -21,6 +21,11 @@ void counter(std::string& out, const char* name, const char* help, std::uint64_t
   line(out, name, "", static_cast<double>(v));
 }
 
+void gauge(std::string& out, const char* name, const char* help, double v) {
+  out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " gauge\n";
+  line(out, name, "", v);
+}
+
 }  // namespace
 
 void LatencyHistogram::observe(double seconds) {
@@ -89,6 +94,36 @@ std::string render_prometheus(const ServerMetrics& m, const MetricGauges& g) {
           m.allow_list_reloads.load(std::memory_order_relaxed));
   counter(out, "urbantoll_allow_list_reload_errors_total", "Allow-list reloads that failed (old list kept).",
           m.allow_list_reload_errors.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_sequence_restarts_total",
+          "Epochs accepted whose sequence number went back while their time moved on (a reboot).",
+          m.sequence_restarts.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_epochs_late_total",
+          "Epochs older than their vehicle's newest (re-sent after a restart), positioned single-epoch.",
+          m.epochs_late.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_dds_samples_rejected_total",
+          "Epoch samples the DDS reader itself refused (resource limits: instances).",
+          m.dds_samples_rejected.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_fixes_store_duplicates_total",
+          "Fixes of epochs already stored (acknowledged again with the stored fix).",
+          m.fixes_store_duplicates.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_sender_positions_capped_total",
+          "Fixes from sender-supplied satellite positions whose status was lowered (unverifiable, off the "
+          "ground).",
+          m.sender_positions_capped.load(std::memory_order_relaxed));
+  if (g.store_health) {
+    const store::StoreHealth h = g.store_health();
+    gauge(out, "urbantoll_store_healthy", "1 while the store commits, 0 while its commits fail.",
+          h.healthy ? 1 : 0);
+    counter(out, "urbantoll_store_commit_failures_total", "Failed store commit attempts (each is retried).",
+            h.commit_failures);
+    gauge(out, "urbantoll_store_queued_rows", "Fix rows waiting to be committed.",
+          static_cast<double>(h.queued));
+    gauge(out, "urbantoll_store_oldest_queued_seconds", "Age of the oldest fix row waiting to be committed.",
+          h.oldest_queued_s);
+  }
+  if (g.epoch_writers)
+    gauge(out, "urbantoll_epoch_writers", "DDS writers of epochs known from discovery.",
+          static_cast<double>(g.epoch_writers()));
   out +=
       "# HELP urbantoll_queue_depth Epochs waiting in each shard queue.\n"
       "# TYPE urbantoll_queue_depth gauge\n";

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/dds_convert.hpp"
+#include "tolling/store/fix_store.hpp"
 
 namespace urbantoll::server {
 
@@ -29,7 +30,7 @@ class LatencyHistogram {
   std::atomic<std::uint64_t> sum_ns_{0};
 };
 
-constexpr int kRejectionReasons = static_cast<int>(service::EpochRejection::UnknownVehicle) + 1;
+constexpr int kRejectionReasons = service::kEpochRejectionCount;
 
 struct ServerMetrics {
   std::atomic<std::uint64_t> epochs_received{0};
@@ -45,6 +46,11 @@ struct ServerMetrics {
   std::atomic<std::uint64_t> fix_instances_unregistered{0};
   std::atomic<std::uint64_t> allow_list_reloads{0};
   std::atomic<std::uint64_t> allow_list_reload_errors{0};
+  std::atomic<std::uint64_t> sequence_restarts{0};     // accepted: time moved on, sequence went back
+  std::atomic<std::uint64_t> epochs_late{0};           // older than the vehicle's newest: single-epoch solve
+  std::atomic<std::uint64_t> dds_samples_rejected{0};  // refused by the DDS reader itself (its limits)
+  std::atomic<std::uint64_t> fixes_store_duplicates{0};   // already stored: acknowledged with the stored fix
+  std::atomic<std::uint64_t> sender_positions_capped{0};  // fixes whose status the sender policy lowered
   LatencyHistogram queue_wait, solve, store, end_to_end;
 
   void reject(service::EpochRejection r) {
@@ -58,6 +64,8 @@ struct MetricGauges {
   std::function<std::vector<std::size_t>()> queue_depths;
   std::function<std::size_t()> vehicles_tracked;
   std::function<std::size_t()> allow_list_size;  // empty = no allow-list
+  std::function<store::StoreHealth()> store_health;
+  std::function<std::size_t()> epoch_writers;  // writers of epochs known from discovery
 };
 
 /// Prometheus text format 0.0.4.

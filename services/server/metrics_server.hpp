@@ -1,4 +1,5 @@
-// GET /metrics on 127.0.0.1:<port> (cpp-httplib, its own thread).
+// GET /metrics (Prometheus text) and GET /health (200 "ok", or 503 with the reasons) on
+// 127.0.0.1:<port> (cpp-httplib, its own thread).
 #pragma once
 
 #include <functional>
@@ -14,8 +15,10 @@ namespace urbantoll::server {
 
 class MetricsServer {
  public:
+  /// Why the server is unhealthy; empty when it is healthy.
+  using HealthCheck = std::function<std::string()>;
   /// Binds 127.0.0.1:port (throws std::runtime_error when it cannot) and serves `render()`.
-  MetricsServer(int port, std::function<std::string()> render);
+  MetricsServer(int port, std::function<std::string()> render, HealthCheck health = {});
   ~MetricsServer();  // stops and joins
   MetricsServer(const MetricsServer&) = delete;
   MetricsServer& operator=(const MetricsServer&) = delete;

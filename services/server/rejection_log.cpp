@@ -4,6 +4,8 @@
 
 #include <chrono>
 
+#include "common/log_escape.hpp"
+
 namespace urbantoll::server {
 
 void RejectionLog::log(service::EpochRejection reason, std::string_view vehicle, std::uint64_t seq) {
@@ -18,8 +20,9 @@ void RejectionLog::log(service::EpochRejection reason, std::string_view vehicle,
     return;
   }
   const std::uint64_t more = r.suppressed.exchange(0, std::memory_order_relaxed);
-  spdlog::warn("epoch rejected ({}): vehicle {} seq {} ({} more with this reason not logged)",
-               service::to_string(reason), vehicle, seq, more);
+  // The id comes from the network: quoted and escaped, so that no id can forge a log line.
+  spdlog::warn("epoch rejected ({}): vehicle \"{}\" seq {} ({} more with this reason not logged)",
+               service::to_string(reason), service::log_escape(vehicle), seq, more);
 }
 
 }  // namespace urbantoll::server

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <memory>
@@ -27,10 +28,16 @@
 #include "server/server_config.hpp"
 #include "server/shard_pool.hpp"
 #include "server/vehicle_allow_list.hpp"
+#include "server/fix_record.hpp"
+#include "server/writer_directory.hpp"
 #include "tolling/store/sqlite_fix_store.hpp"
 
 namespace urbantoll::cli {
 namespace {
+
+double wall_clock_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
 
 using server::ServerConfig;
 
@@ -60,6 +67,40 @@ class BlockedSignals {
   sigset_t set_{}, old_{};
 };
 
+/// How long shutdown waits for the store to commit what is queued before it gives up (and exits
+/// non-zero): long enough for a slow disk, short enough for a service manager's stop timeout.
+constexpr std::chrono::milliseconds kShutdownFlush{10000};
+
+std::string unhealthy_reason(const store::FixStore& s) {
+  const store::StoreHealth h = s.health();
+  if (h.healthy) return {};
+  return "store: " + h.last_error + " (" + std::to_string(h.queued) + " fixes waiting, " +
+         std::to_string(h.commit_failures) + " failed commits)";
+}
+
+/// Opens the store (a corrupt database stops the server here) and wires its commit callback:
+/// a fix is published once its row is committed, so a fix a vehicle receives is stored.
+std::unique_ptr<store::SqliteFixStore> open_store(const ServerConfig& cfg, server::ServerMetrics& metrics,
+                                                  server::FixPublisher& publisher) {
+  store::SqliteFixStoreOptions so;
+  so.max_commit_delay = std::chrono::milliseconds(std::llround(cfg.commit_delay_s * 1000.0));
+  so.give_up_after = std::chrono::milliseconds(1000);  // after kShutdownFlush already waited
+  so.on_committed = [&metrics, &publisher](const store::FixRecord& r, bool inserted, double wait_s) {
+    metrics.store.observe(wait_s);
+    if (!inserted) metrics.fixes_store_duplicates.fetch_add(1, std::memory_order_relaxed);
+    dds::PositionFix out;
+    server::to_dds(r, out);
+    publisher.publish(out);
+    if (r.epoch_sent_time_s > 0) metrics.end_to_end.observe(wall_clock_s() - r.epoch_sent_time_s);
+  };
+  so.on_error = [](const std::string& message) { spdlog::error("store: {}", message); };
+  auto s = std::make_unique<store::SqliteFixStore>(cfg.db, std::move(so));
+  const store::StoreSummary& at_open = s->summary_at_open();
+  spdlog::info("store {}: {} fixes of {} vehicles stored before this start", cfg.db, at_open.rows,
+               at_open.vehicles);
+  return s;
+}
+
 int run_serve(const ServerConfig& cfg) {
   server::validate(cfg);
   // Logs on stderr: stdout carries only the summary line.
@@ -84,29 +125,37 @@ int run_serve(const ServerConfig& cfg) {
                                                                      engine_options.p_missed_detection);
   ctx.time_window_s = cfg.time_window_s;
   ctx.idle_timeout_s = cfg.idle_timeout_s;
+  ctx.max_vehicles = cfg.max_vehicles;
+  ctx.secure = !cfg.security_dir.empty();
+  ctx.trust_sender_positions = cfg.sender_positions == "trust";
   server::VehicleAdmission admission(cfg.allow_list);
   if (admission.enabled())
     spdlog::info("serve: allow-list {}: {} vehicles admitted", cfg.allow_list, admission.size());
   ctx.admission = &admission;
 
-  store::SqliteFixStoreOptions so;
-  so.on_row_committed = [&metrics](double s) { metrics.store.observe(s); };
-  store::SqliteFixStore fix_store(cfg.db, so);
-
+  // DDS first, the store after it: the store publishes each fix once committed, so the publisher
+  // must outlive the store (destroyed in reverse order).
+  server::WriterDirectory writers(server::kEpochTopic);
   server::DdsContextOptions dds_options;
   dds_options.domain = cfg.domain;
   dds_options.profile_file = cfg.profile;
   dds_options.security = service::SecurityOptions{cfg.security_dir, cfg.identity};
+  dds_options.interfaces = cfg.interfaces;
+  dds_options.max_vehicles = cfg.max_vehicles;
+  dds_options.listener = &writers;
   server::DdsContext dds(dds_options);
   server::FixPublisher publisher(dds.fix_writer(), metrics);
+  std::unique_ptr<store::SqliteFixStore> fix_store = open_store(cfg, metrics, publisher);
+
   server::RejectionLog rejection_log;
-  std::atomic<double> newest_gps_s{0.0};
+  std::atomic<std::size_t> vehicles_tracked{0};
+  ctx.writers = &writers;
   ctx.metrics = &metrics;
   ctx.ephemerides = &book;
   ctx.publisher = &publisher;
-  ctx.store = &fix_store;
+  ctx.store = fix_store.get();
   ctx.log = &rejection_log;
-  ctx.newest_gps_s = &newest_gps_s;
+  ctx.vehicles_tracked = &vehicles_tracked;
 
   std::vector<std::unique_ptr<server::EpochProcessor>> processors;
   std::vector<server::ShardPool::Handler> handlers;
@@ -133,8 +182,11 @@ int run_serve(const ServerConfig& cfg) {
     gauges.queue_depths = [&pool] { return pool.depths(); };
     gauges.vehicles_tracked = vehicles;
     if (admission.enabled()) gauges.allow_list_size = [&admission] { return admission.size(); };
+    gauges.store_health = [&fix_store] { return fix_store->health(); };
+    gauges.epoch_writers = [&writers] { return writers.size(); };
     http = std::make_unique<server::MetricsServer>(
-        cfg.metrics_port, [&metrics, gauges] { return server::render_prometheus(metrics, gauges); });
+        cfg.metrics_port, [&metrics, gauges] { return server::render_prometheus(metrics, gauges); },
+        [&fix_store] { return unhealthy_reason(*fix_store); });
   }
   spdlog::info(
       "serve: domain {}, {} workers, mode {}, store {}, metrics {}, QoS {}", cfg.domain, cfg.workers,
@@ -162,7 +214,7 @@ int run_serve(const ServerConfig& cfg) {
       break;
     }
     book.publish_if_due();
-    metrics.fixes_stored.store(fix_store.stored());
+    metrics.fixes_stored.store(fix_store->stored());
     if (cfg.duration_s > 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= cfg.duration_s)
       break;
@@ -171,8 +223,15 @@ int run_serve(const ServerConfig& cfg) {
   epoch_subscriber.stop();
   eph_subscriber.stop();
   pool.drain_and_stop();
-  fix_store.flush();
-  metrics.fixes_stored.store(fix_store.stored());
+  const bool flushed = fix_store->flush(kShutdownFlush);
+  if (!flushed)
+    spdlog::error("serve: the store did not commit every fix within {} s ({}); giving up on the rest",
+                  std::chrono::duration<double>(kShutdownFlush).count(), unhealthy_reason(*fix_store));
+  http.reset();  // no scrape may read the store once it is gone
+  const std::uint64_t stored_at_close = fix_store->stored();
+  const std::size_t uncommitted = fix_store->health().queued;
+  fix_store.reset();  // stops the writer (rows still failing are given up and counted)
+  metrics.fixes_stored.store(stored_at_close);
 
   std::string rejected;
   for (int r = 1; r < server::kRejectionReasons; ++r) {
@@ -192,6 +251,9 @@ int run_serve(const ServerConfig& cfg) {
       static_cast<unsigned long long>(metrics.fixes_published.load()),
       static_cast<unsigned long long>(metrics.fixes_stored.load()), vehicles(),
       static_cast<unsigned long long>(metrics.ephemerides.load()));
+  if (uncommitted > 0)
+    std::printf("serve: %zu fixes were not committed (store failing at shutdown); their vehicles re-send them\n",
+                uncommitted);
   if (cfg.null_sink) {
     const double s = epoch_subscriber.active_seconds();
     std::printf("null-sink: epochs %llu, first to last %.3f s, %.1f epochs/s\n",
@@ -199,7 +261,7 @@ int run_serve(const ServerConfig& cfg) {
                 s > 0 ? static_cast<double>(metrics.epochs_received.load()) / s : 0.0);
   }
   std::fflush(stdout);
-  return 0;
+  return uncommitted > 0 ? 3 : 0;
 }
 
 }  // namespace
@@ -210,7 +272,8 @@ std::function<int()> add_serve_command(CLI::App& app) {
     std::string config;
     std::string nav;
     CLI::Option *domain, *db, *workers, *metrics_port, *nav_opt, *mode, *profile, *duration, *allow_list,
-        *idle_timeout, *security, *identity;
+        *idle_timeout, *security, *identity, *interfaces, *max_vehicles,
+        *sender_positions, *commit_delay;
   };
   auto p = std::make_shared<Parsed>();
   CLI::App* s = app.add_subcommand("serve", "Run the DDS positioning server");
@@ -237,6 +300,18 @@ std::function<int()> add_serve_command(CLI::App& app) {
   p->idle_timeout =
       s->add_option("--idle-timeout", f.idle_timeout_s, "Evict vehicles silent this many seconds (0 = never)")
           ->capture_default_str();
+  p->max_vehicles =
+      s->add_option("--max-vehicles", f.max_vehicles, "Vehicles tracked at most; new ones beyond are refused")
+          ->capture_default_str();
+  p->sender_positions = s->add_option("--sender-positions", f.sender_positions,
+                                      "Satellite positions sent with epochs: verify (against broadcast "
+                                      "ephemerides; unverifiable caps the fix at unchecked) | trust")
+                            ->capture_default_str();
+  p->commit_delay =
+      s->add_option("--commit-delay", f.commit_delay_s, "Seconds within which a fix is committed (<= 1)")
+          ->capture_default_str();
+  p->interfaces = s->add_option("--interfaces", f.interfaces,
+                                "DDS network interfaces: addresses, comma-separated (docs/security.md)");
   p->security = s->add_option("--security", f.security_dir,
                               "DDS Security: folder of deploy/security/make-certs.sh (CA, governance, certificates)");
   p->identity =
@@ -257,6 +332,10 @@ std::function<int()> add_serve_command(CLI::App& app) {
     if (p->duration->count()) cfg.duration_s = given.duration_s;
     if (p->allow_list->count()) cfg.allow_list = given.allow_list;
     if (p->idle_timeout->count()) cfg.idle_timeout_s = given.idle_timeout_s;
+    if (p->interfaces->count()) cfg.interfaces = given.interfaces;
+    if (p->max_vehicles->count()) cfg.max_vehicles = given.max_vehicles;
+    if (p->sender_positions->count()) cfg.sender_positions = given.sender_positions;
+    if (p->commit_delay->count()) cfg.commit_delay_s = given.commit_delay_s;
     if (p->security->count()) cfg.security_dir = given.security_dir;
     if (p->identity->count()) cfg.identity = given.identity;
     cfg.null_sink = given.null_sink;

@@ -42,6 +42,14 @@ void load_json_config(const std::string& path, ServerConfig& cfg) {
         cfg.allow_list = value.get<std::string>();
       } else if (key == "idle-timeout" || key == "idle_timeout") {
         cfg.idle_timeout_s = value.get<double>();
+      } else if (key == "max-vehicles" || key == "max_vehicles") {
+        cfg.max_vehicles = value.get<std::size_t>();
+      } else if (key == "sender-positions" || key == "sender_positions") {
+        cfg.sender_positions = value.get<std::string>();
+      } else if (key == "commit-delay" || key == "commit_delay") {
+        cfg.commit_delay_s = value.get<double>();
+      } else if (key == "interfaces") {
+        cfg.interfaces = value.get<std::string>();
       } else if (key == "security") {
         cfg.security_dir = value.get<std::string>();
       } else if (key == "identity") {
@@ -68,6 +76,12 @@ void validate(const ServerConfig& cfg) {
   if (!(cfg.idle_timeout_s >= 0)) throw std::invalid_argument("idle-timeout must be >= 0");
   (void)gnss::solve_mode_from_string(cfg.mode);  // throws for an unknown mode
   if (cfg.db.empty()) throw std::invalid_argument("db must not be empty");
+  if (cfg.max_vehicles < 1 || cfg.max_vehicles > 5000000)
+    throw std::invalid_argument("max-vehicles must be in [1, 5000000]");
+  if (cfg.sender_positions != "verify" && cfg.sender_positions != "trust")
+    throw std::invalid_argument("sender-positions must be verify or trust");
+  if (!(cfg.commit_delay_s >= 0.001 && cfg.commit_delay_s <= 1.0))
+    throw std::invalid_argument("commit-delay must be in [0.001, 1] s");
 }
 
 }  // namespace urbantoll::server

@@ -5,10 +5,12 @@
 
 #include <urbantoll.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -22,6 +24,7 @@ namespace urbantoll::server {
 struct EpochItem {
   dds::GnssEpoch sample;
   std::chrono::steady_clock::time_point taken;  // when it left the DDS reader
+  std::array<std::uint8_t, 16> writer{};        // GUID of the DDS writer that sent it
 };
 
 class ShardPool {

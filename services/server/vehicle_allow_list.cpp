@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "common/dds_convert.hpp"
+#include "common/log_escape.hpp"
 
 namespace urbantoll::server {
 
@@ -19,7 +20,7 @@ AllowList AllowList::read(const std::string& path) {
     const auto last = line.find_last_not_of(" \t\r");
     std::string id = line.substr(first, last - first + 1);
     if (!service::valid_vehicle_id(id))
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": \"" + id +
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": \"" + service::log_escape(id) +
                                "\" is not a vehicle id (1-32 characters of A-Z a-z 0-9 . _ : -)");
     list.ids_.insert(std::move(id));
   }

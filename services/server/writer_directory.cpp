@@ -1,0 +1,65 @@
+#include "server/writer_directory.hpp"
+
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+
+#include <algorithm>
+#include <cstring>
+
+namespace urbantoll::server {
+
+namespace rtps = eprosima::fastrtps::rtps;
+
+WriterKey writer_key(const rtps::InstanceHandle_t& handle) {
+  WriterKey k{};
+  std::memcpy(k.data(), handle.value, k.size());
+  return k;
+}
+
+std::size_t WriterDirectory::KeyHash::operator()(const WriterKey& k) const noexcept {
+  // FNV-1a over the 16 GUID bytes (prefix and entity id both vary between writers).
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::uint8_t b : k) {
+    h ^= b;
+    h *= 1099511628211ull;
+  }
+  return static_cast<std::size_t>(h);
+}
+
+void WriterDirectory::on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                             rtps::WriterDiscoveryInfo&& info) {
+  const rtps::WriterProxyData& w = info.info;
+  if (w.topicName().to_string() != epoch_topic_) return;
+  const WriterKey key = writer_key(rtps::InstanceHandle_t(w.guid()));
+  std::lock_guard lock(mutex_);
+  if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
+    if (writers_.erase(key) > 0) ++removals_;
+    return;
+  }
+  writers_[key].partitions = w.m_qos.m_partition.names();
+}
+
+WriterDirectory::Partitions WriterDirectory::names(const WriterKey& writer, std::string_view vehicle) const {
+  std::lock_guard lock(mutex_);
+  const auto it = writers_.find(writer);
+  if (it == writers_.end()) return Partitions::Unknown;
+  const auto& p = it->second.partitions;
+  if (p.empty()) return Partitions::None;
+  return std::find(p.begin(), p.end(), vehicle) != p.end() ? Partitions::Named : Partitions::NotNamed;
+}
+
+bool WriterDirectory::alive(const WriterKey& writer) const {
+  std::lock_guard lock(mutex_);
+  return writers_.count(writer) > 0;
+}
+
+std::size_t WriterDirectory::size() const {
+  std::lock_guard lock(mutex_);
+  return writers_.size();
+}
+
+std::uint64_t WriterDirectory::removals() const {
+  std::lock_guard lock(mutex_);
+  return removals_;
+}
+
+}  // namespace urbantoll::server
