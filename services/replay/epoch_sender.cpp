@@ -71,9 +71,12 @@ void EpochSender::write_unkept(dds::GnssEpoch& sample) { write(sample); }
 
 void EpochSender::wait_answers(double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  int polls = 0;
   while (outbox_.outstanding() > 0 && std::chrono::steady_clock::now() < deadline) {
     resend_if_new_reader();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // Every 200 ms, take what the reader holds: a missed notification must not look like a loss.
+    if (++polls % 10 == 0) participant_.poll_fixes();
   }
 }
 

@@ -40,10 +40,11 @@ struct ReplayArgs {
   double wait_fixes_s = 10.0;
   double match_timeout_s = 10.0;
   double settle_s = 0.5;
-  double retry_window_s = 120.0;  // a write may keep failing this long (server restarting) before giving up  // after the ephemerides are acknowledged, before the first epoch
+  double retry_window_s = 120.0;  // a write may keep failing this long (server restarting) before giving up
+                                  // // after the ephemerides are acknowledged, before the first epoch
   std::string out;
   std::string out_vehicle;
-  std::string security_dir;         // DDS Security files (deploy/security/make-certs.sh), empty = off
+  std::string security_dir;        // DDS Security files (deploy/security/make-certs.sh), empty = off
   std::string identity = "fleet";  // whose certificate and permissions in security_dir
   std::string interfaces;          // DDS network interfaces ("" = loopback, "all", addresses)
   std::string partition;           // hidden: the epoch publisher's partitions instead of the vehicle ids
@@ -113,8 +114,8 @@ int run_replay(const ReplayArgs& a) {
   dds_options.security = service::SecurityOptions{a.security_dir, a.identity};
   dds_options.interfaces = a.interfaces;
   dds_options.epoch_partitions = split_commas(a.partition);
-  replay::ReplayParticipant participant(a.domain, ids, a.wait_fixes_s > 0.0 || !a.out.empty() ? &collector : nullptr,
-                                        dds_options);
+  replay::ReplayParticipant participant(
+      a.domain, ids, a.wait_fixes_s > 0.0 || !a.out.empty() ? &collector : nullptr, dds_options);
 
   const auto nav_files = split_commas(a.nav);
   if (!nav_files.empty()) {
@@ -211,9 +212,11 @@ int run_replay(const ReplayArgs& a) {
   std::printf("replay: fixes received %zu of %zu (lost %zu); latency epoch -> fix p50 %.2f ms, p99 %.2f ms\n",
               received, published, lost, p50, p99);
   if (sender.resent() > 0 || sender.write_retries() > 0 || collector.ignored() > 0)
-    std::printf("replay: re-sent %llu epoch(s) to a new server, %llu write retries, %zu repeated or foreign fix(es) ignored\n",
-                static_cast<unsigned long long>(sender.resent()),
-                static_cast<unsigned long long>(sender.write_retries()), collector.ignored());
+    std::printf(
+        "replay: re-sent %llu epoch(s) to a new server, %llu write retries, %zu repeated or foreign fix(es) "
+        "ignored\n",
+        static_cast<unsigned long long>(sender.resent()),
+        static_cast<unsigned long long>(sender.write_retries()), collector.ignored());
   const auto per_vehicle = collector.per_vehicle();
   if (vehicles.size() <= 10)
     for (const auto& v : vehicles) {
@@ -268,12 +271,14 @@ std::function<int()> add_replay_command(CLI::App& app) {
   s->add_option("--identity", args->identity, "With --security: the certificate to use (fleet, a vehicle id)")
       ->capture_default_str();
   s->add_option("--interfaces", args->interfaces,
-                "DDS network interfaces: IPv4 addresses, comma-separated, or all (default 127.0.0.1; docs/security.md)");
+                "DDS network interfaces: IPv4 addresses, comma-separated, or all (default 127.0.0.1; "
+                "docs/security.md)");
   // Hidden options for the rejection tests (docs/replay.md).
   s->add_option("--inject", args->inject, "duplicate | out-of-order | nan | bad-id | future")->group("");
   s->add_option("--inject-count", args->inject_count, "Bad samples to inject")->group("");
   s->add_option("--limit", args->limit, "Epochs per vehicle (0 = all)")->group("");
-  s->add_option("--partition", args->partition, "Epoch publisher partitions instead of the vehicle ids")->group("");
+  s->add_option("--partition", args->partition, "Epoch publisher partitions instead of the vehicle ids")
+      ->group("");
   return [args] { return run_replay(*args); };
 }
 

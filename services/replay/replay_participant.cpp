@@ -43,6 +43,9 @@ eprosima::fastrtps::Duration_t duration(double s) {
 constexpr std::int32_t kEpochQueue = 500;
 constexpr double kEpochHeartbeat_s = 0.005;
 
+/// Vehicles (partitions) per epoch writer: ~16-40 bytes each in the writer's discovery data.
+constexpr std::size_t kVehiclesPerEpochWriter = 1000;
+
 fdds::DataWriterQos epoch_writer_qos(const fdds::Publisher& pub, std::size_t vehicles) {
   fdds::DataWriterQos q = pub.get_default_datawriter_qos();
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -134,34 +137,60 @@ ReplayParticipant::ReplayParticipant(int domain, const std::vector<std::string>&
   fdds::DomainParticipantQos pq = factory->get_default_participant_qos();
   const std::string transports = service::apply_interfaces(options.interfaces, domain, pq);
   service::apply_security(options.security, pq);
-  std::fprintf(stderr, "replay: %s%s\nreplay: DDS transports: %s\n", options.security.enabled() ? "" : "warning: ",
+  std::fprintf(stderr, "replay: %s%s\nreplay: DDS transports: %s\n",
+               options.security.enabled() ? "" : "warning: ",
                service::security_mode_message(options.security, domain).c_str(), transports.c_str());
   participant_.reset(factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq));
   if (!participant_)
-    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
-                             (options.security.enabled()
-                                  ? " with identity " + options.security.identity +
-                                        " (certificate, key, governance or permissions rejected: see the Fast "
-                                        "DDS SECURITY errors above; docs/security.md)"
-                                  : std::string()));
+    throw std::runtime_error(
+        "cannot create a DDS participant on domain " + std::to_string(domain) +
+        (options.security.enabled()
+             ? " with identity " + options.security.identity +
+                   " (certificate, key, governance or permissions rejected: see the Fast "
+                   "DDS SECURITY errors above; docs/security.md)"
+             : std::string()));
   auto& p = *participant_;
   // TypeSupport takes ownership of the type object it is given (the Fast DDS API's convention).
   fdds::Topic* epochs = make_topic(p, kEpochTopic, fdds::TypeSupport(new dds::GnssEpochPubSubType()));
-  ephemeris_topic_ = make_topic(p, kEphemerisTopic, fdds::TypeSupport(new dds::BroadcastEphemerisPubSubType()));
-  iono_topic_ = make_topic(p, kIonosphereTopic, fdds::TypeSupport(new dds::IonosphereCoefficientsPubSubType()));
-  // Epochs: a publisher of their own, one partition per vehicle id (or the test override).
-  fdds::PublisherQos epoch_pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
-  const auto& partitions = options.epoch_partitions.empty() ? vehicle_ids : options.epoch_partitions;
-  for (const auto& id : partitions) epoch_pub_qos.partition().push_back(id.c_str());
-  fdds::Publisher* epoch_pub = p.create_publisher(epoch_pub_qos);
-  if (!epoch_pub) throw std::runtime_error("cannot create the DDS epoch publisher");
-  epoch_writer_ = epoch_pub->create_datawriter(epochs, epoch_writer_qos(*epoch_pub, vehicles), &epoch_matches_,
-                                               fdds::StatusMask::publication_matched());
-  if (!epoch_writer_) {
-    std::string names;
-    for (std::size_t i = 0; i < partitions.size() && i < 4; ++i) names += (i ? "," : "") + partitions[i];
-    if (partitions.size() > 4) names += ",... (" + std::to_string(partitions.size()) + ")";
-    throw std::runtime_error("cannot create the GnssEpoch writer in partition(s) " + names + refused("publish epochs there"));
+  ephemeris_topic_ =
+      make_topic(p, kEphemerisTopic, fdds::TypeSupport(new dds::BroadcastEphemerisPubSubType()));
+  iono_topic_ =
+      make_topic(p, kIonosphereTopic, fdds::TypeSupport(new dds::IonosphereCoefficientsPubSubType()));
+  // Epochs: publishers of their own, one partition per vehicle id (or the test override). A
+  // writer's partitions travel in its discovery data, which Fast DDS 2.9 does not fragment: one
+  // writer with 5000 vehicle partitions (~80 KB) never matched, 2000 did. So the fleet is split
+  // over writers of at most kVehiclesPerEpochWriter vehicles each, a publisher per writer.
+  std::vector<std::vector<std::string>> groups;
+  if (!options.epoch_partitions.empty()) {
+    groups.push_back(options.epoch_partitions);
+  } else {
+    for (std::size_t i = 0; i < vehicle_ids.size(); ++i) {
+      if (i % kVehiclesPerEpochWriter == 0) groups.emplace_back();
+      groups.back().push_back(vehicle_ids[i]);
+      writer_of_.emplace(vehicle_ids[i], groups.size() - 1);
+    }
+    if (groups.empty()) groups.emplace_back();
+  }
+  for (const auto& partitions : groups) {
+    fdds::PublisherQos epoch_pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+    for (const auto& id : partitions) epoch_pub_qos.partition().push_back(id.c_str());
+    fdds::Publisher* epoch_pub = p.create_publisher(epoch_pub_qos);
+    if (!epoch_pub) throw std::runtime_error("cannot create the DDS epoch publisher");
+    const std::size_t writer_vehicles = groups.size() == 1 ? vehicles : partitions.size();
+    // Match counts come from the first writer only: a new server is one match, not one per writer.
+    fdds::DataWriter* w =
+        epoch_writers_.empty()
+            ? epoch_pub->create_datawriter(epochs, epoch_writer_qos(*epoch_pub, writer_vehicles),
+                                           &epoch_matches_, fdds::StatusMask::publication_matched())
+            : epoch_pub->create_datawriter(epochs, epoch_writer_qos(*epoch_pub, writer_vehicles));
+    if (!w) {
+      std::string names;
+      for (std::size_t i = 0; i < partitions.size() && i < 4; ++i) names += (i ? "," : "") + partitions[i];
+      if (partitions.size() > 4) names += ",... (" + std::to_string(partitions.size()) + ")";
+      throw std::runtime_error("cannot create the GnssEpoch writer in partition(s) " + names +
+                               refused("publish epochs there"));
+    }
+    epoch_writers_.push_back(w);
   }
   publisher_ = p.create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   if (!publisher_) throw std::runtime_error("cannot create a DDS publisher");
@@ -170,28 +199,44 @@ ReplayParticipant::ReplayParticipant(int domain, const std::vector<std::string>&
     fdds::Subscriber* sub = p.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (!sub) throw std::runtime_error("cannot create a DDS subscriber");
     fix_reader_ = sub->create_datareader(fixes, fix_reader_qos(*sub, vehicles), fix_listener);
-    if (!fix_reader_) throw std::runtime_error("cannot create the PositionFix reader" + refused("read fixes") +
-                                               (security_.enabled() ? " (--wait-fixes 0 without --out does not read them)" : ""));
+    fix_listener_ = fix_listener;
+    if (!fix_reader_)
+      throw std::runtime_error(
+          "cannot create the PositionFix reader" + refused("read fixes") +
+          (security_.enabled() ? " (--wait-fixes 0 without --out does not read them)" : ""));
   }
 }
 
 std::string ReplayParticipant::refused(const std::string& what) const {
   if (!security_.enabled()) return "";
-  return ": refused by access control, identity " + security_.identity + " may not " + what + " (its permissions, " +
-         security_.dir + "/" + security_.identity + ".permissions.p7s)";
+  return ": refused by access control, identity " + security_.identity + " may not " + what +
+         " (its permissions, " + security_.dir + "/" + security_.identity + ".permissions.p7s)";
 }
 
 void ReplayParticipant::ensure_ephemeris_writers() {
   if (ephemeris_writer_ && iono_writer_) return;
-  if (!ephemeris_writer_) ephemeris_writer_ = publisher_->create_datawriter(ephemeris_topic_, ephemeris_writer_qos(*publisher_));
-  if (!ephemeris_writer_) throw std::runtime_error("cannot create the BroadcastEphemeris writer" + refused("publish ephemerides (leave out --nav)"));
-  if (!iono_writer_) iono_writer_ = publisher_->create_datawriter(iono_topic_, ephemeris_writer_qos(*publisher_));
-  if (!iono_writer_) throw std::runtime_error("cannot create the Ionosphere writer" + refused("publish ionosphere coefficients (leave out --nav)"));
+  if (!ephemeris_writer_)
+    ephemeris_writer_ = publisher_->create_datawriter(ephemeris_topic_, ephemeris_writer_qos(*publisher_));
+  if (!ephemeris_writer_)
+    throw std::runtime_error("cannot create the BroadcastEphemeris writer" +
+                             refused("publish ephemerides (leave out --nav)"));
+  if (!iono_writer_)
+    iono_writer_ = publisher_->create_datawriter(iono_topic_, ephemeris_writer_qos(*publisher_));
+  if (!iono_writer_)
+    throw std::runtime_error("cannot create the Ionosphere writer" +
+                             refused("publish ionosphere coefficients (leave out --nav)"));
 }
 
 ReplayParticipant::~ReplayParticipant() = default;
 
-bool ReplayParticipant::write(dds::GnssEpoch& sample) { return epoch_writer_->write(&sample); }
+bool ReplayParticipant::write(dds::GnssEpoch& sample) {
+  std::size_t w = 0;
+  if (epoch_writers_.size() > 1) {
+    const auto it = writer_of_.find(sample.vehicle_id().to_string());
+    if (it != writer_of_.end()) w = it->second;  // an id of no vehicle (injected) goes to the first
+  }
+  return epoch_writers_[w]->write(&sample);
+}
 bool ReplayParticipant::write(dds::BroadcastEphemeris& sample) {
   ensure_ephemeris_writers();
   return ephemeris_writer_->write(&sample);
@@ -209,12 +254,20 @@ bool writer_matched(fdds::DataWriter* w) {
 }  // namespace
 
 bool ReplayParticipant::wait_epoch_reader(double timeout_s) const {
-  return wait_for(timeout_s, [this] { return writer_matched(epoch_writer_); });
+  return wait_for(timeout_s, [this] {
+    for (auto* w : epoch_writers_)
+      if (!writer_matched(w)) return false;
+    return true;
+  });
 }
 
 bool ReplayParticipant::wait_ephemeris_reader(double timeout_s) {
   ensure_ephemeris_writers();
   return wait_for(timeout_s, [this] { return writer_matched(ephemeris_writer_); });
+}
+
+void ReplayParticipant::poll_fixes() {
+  if (fix_reader_ && fix_listener_) fix_listener_->on_data_available(fix_reader_);
 }
 
 bool ReplayParticipant::wait_fix_writer(double timeout_s) const {
@@ -226,7 +279,12 @@ bool ReplayParticipant::wait_fix_writer(double timeout_s) const {
 }
 
 bool ReplayParticipant::wait_epochs_acknowledged(double timeout_s) {
-  return epoch_writer_->wait_for_acknowledgments(duration(timeout_s)) == ReturnCode::RETCODE_OK;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (auto* w : epoch_writers_) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (w->wait_for_acknowledgments(duration(std::max(left, 0.0))) != ReturnCode::RETCODE_OK) return false;
+  }
+  return true;
 }
 
 bool ReplayParticipant::wait_ephemerides_acknowledged(double timeout_s) {

@@ -16,6 +16,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "common/dds_security.hpp"
@@ -45,7 +46,8 @@ class ReplayParticipant {
   /// that may not publish them (a vehicle) can still publish epochs. Throws std::runtime_error
   /// when an entity cannot be created, naming the permission that refused it under security.
   ReplayParticipant(int domain, const std::vector<std::string>& vehicle_ids,
-                    eprosima::fastdds::dds::DataReaderListener* fix_listener, const ReplayDdsOptions& options = {});
+                    eprosima::fastdds::dds::DataReaderListener* fix_listener,
+                    const ReplayDdsOptions& options = {});
   ~ReplayParticipant();
   ReplayParticipant(const ReplayParticipant&) = delete;
   ReplayParticipant& operator=(const ReplayParticipant&) = delete;
@@ -58,6 +60,9 @@ class ReplayParticipant {
   bool wait_epoch_reader(double timeout_s) const;
   bool wait_ephemeris_reader(double timeout_s);
   bool wait_fix_writer(double timeout_s) const;
+  /// Hands the fix reader to its listener once more: a fix whose data-available notification
+  /// was missed (it landed while the listener was draining) is taken now.
+  void poll_fixes();
   /// Waits until every matched reader acknowledged what was written; false on timeout.
   bool wait_epochs_acknowledged(double timeout_s);
   bool wait_ephemerides_acknowledged(double timeout_s);
@@ -83,7 +88,8 @@ class ReplayParticipant {
   MatchCounter epoch_matches_;  // declared before the participant: outlives its writers
   std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, Deleter> participant_;
   // Entities below are owned by the participant (deleted with its contained entities).
-  eprosima::fastdds::dds::DataWriter* epoch_writer_ = nullptr;
+  std::vector<eprosima::fastdds::dds::DataWriter*> epoch_writers_;  // by groups of vehicles (partitions)
+  std::unordered_map<std::string, std::size_t> writer_of_;          // vehicle id -> epoch writer
   /// Creates the ephemeris and ionosphere writers if not yet done.
   void ensure_ephemeris_writers();
   std::string refused(const std::string& what) const;
@@ -94,6 +100,7 @@ class ReplayParticipant {
   eprosima::fastdds::dds::DataWriter* ephemeris_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* iono_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* fix_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReaderListener* fix_listener_ = nullptr;
 };
 
 }  // namespace urbantoll::replay

@@ -3,9 +3,9 @@
 #include <spdlog/spdlog.h>
 #include <urbantollPubSubTypes.h>
 
+#include <algorithm>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <algorithm>
 #include <memory>
 #include <stdexcept>
 
@@ -125,9 +125,11 @@ DdsContext::DdsContext(const DdsContextOptions& options) {
   else
     spdlog::warn("{}", service::security_mode_message(options.security, domain));
   spdlog::info("DDS transports: {}", transports);
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq, options.listener, mask);
+  participant_ =
+      factory->create_participant(static_cast<fdds::DomainId_t>(domain), pq, options.listener, mask);
   if (!participant_ && options.security.enabled())
-    throw std::runtime_error("DDS: cannot create the secure participant of identity " + options.security.identity +
+    throw std::runtime_error("DDS: cannot create the secure participant of identity " +
+                             options.security.identity +
                              " (certificate, key, governance or permissions rejected: see the Fast DDS "
                              "SECURITY errors above; docs/security.md)");
   check(participant_, "participant");
@@ -148,7 +150,8 @@ DdsContext::DdsContext(const DdsContextOptions& options) {
     fdds::SubscriberQos epoch_sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
     epoch_sub_qos.partition().push_back("");
     epoch_sub_qos.partition().push_back("*");
-    fdds::Subscriber* epoch_subscriber = check(participant_->create_subscriber(epoch_sub_qos), "epoch subscriber");
+    fdds::Subscriber* epoch_subscriber =
+        check(participant_->create_subscriber(epoch_sub_qos), "epoch subscriber");
     publisher_ = check(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "publisher");
     if (profiles) {
       epoch_reader_ = epoch_subscriber->create_datareader_with_profile(epochs, kEpochReaderProfile);

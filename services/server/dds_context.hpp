@@ -44,10 +44,10 @@ inline constexpr std::size_t kReaderInstancesPerVehicle = 2;
 
 struct DdsContextOptions {
   int domain = 0;
-  std::string profile_file;             // Fast DDS XML profiles, empty = programmatic QoS
-  service::SecurityOptions security;    // empty dir = unsecured
-  std::string interfaces;               // network interfaces for DDS (docs/security.md)
-  std::size_t max_vehicles = 200000;    // sizes the epoch reader's instances
+  std::string profile_file;           // Fast DDS XML profiles, empty = programmatic QoS
+  service::SecurityOptions security;  // empty dir = unsecured
+  std::string interfaces;             // network interfaces for DDS (docs/security.md)
+  std::size_t max_vehicles = 200000;  // sizes the epoch reader's instances
   /// Receives discovery events (writers appearing / leaving); must outlive the context.
   eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };

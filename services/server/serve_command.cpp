@@ -22,13 +22,13 @@
 #include "server/epoch_processor.hpp"
 #include "server/epoch_subscriber.hpp"
 #include "server/fix_publisher.hpp"
+#include "server/fix_record.hpp"
 #include "server/metrics.hpp"
 #include "server/metrics_server.hpp"
 #include "server/rejection_log.hpp"
 #include "server/server_config.hpp"
 #include "server/shard_pool.hpp"
 #include "server/vehicle_allow_list.hpp"
-#include "server/fix_record.hpp"
 #include "server/writer_directory.hpp"
 #include "tolling/store/sqlite_fix_store.hpp"
 
@@ -252,8 +252,9 @@ int run_serve(const ServerConfig& cfg) {
       static_cast<unsigned long long>(metrics.fixes_stored.load()), vehicles(),
       static_cast<unsigned long long>(metrics.ephemerides.load()));
   if (uncommitted > 0)
-    std::printf("serve: %zu fixes were not committed (store failing at shutdown); their vehicles re-send them\n",
-                uncommitted);
+    std::printf(
+        "serve: %zu fixes were not committed (store failing at shutdown); their vehicles re-send them\n",
+        uncommitted);
   if (cfg.null_sink) {
     const double s = epoch_subscriber.active_seconds();
     std::printf("null-sink: epochs %llu, first to last %.3f s, %.1f epochs/s\n",
@@ -272,8 +273,7 @@ std::function<int()> add_serve_command(CLI::App& app) {
     std::string config;
     std::string nav;
     CLI::Option *domain, *db, *workers, *metrics_port, *nav_opt, *mode, *profile, *duration, *allow_list,
-        *idle_timeout, *security, *identity, *interfaces, *max_vehicles,
-        *sender_positions, *commit_delay;
+        *idle_timeout, *security, *identity, *interfaces, *max_vehicles, *sender_positions, *commit_delay;
   };
   auto p = std::make_shared<Parsed>();
   CLI::App* s = app.add_subcommand("serve", "Run the DDS positioning server");
@@ -312,10 +312,11 @@ std::function<int()> add_serve_command(CLI::App& app) {
           ->capture_default_str();
   p->interfaces = s->add_option("--interfaces", f.interfaces,
                                 "DDS network interfaces: addresses, comma-separated (docs/security.md)");
-  p->security = s->add_option("--security", f.security_dir,
-                              "DDS Security: folder of deploy/security/make-certs.sh (CA, governance, certificates)");
-  p->identity =
-      s->add_option("--identity", f.identity, "With --security: the certificate to use")->capture_default_str();
+  p->security =
+      s->add_option("--security", f.security_dir,
+                    "DDS Security: folder of deploy/security/make-certs.sh (CA, governance, certificates)");
+  p->identity = s->add_option("--identity", f.identity, "With --security: the certificate to use")
+                    ->capture_default_str();
   // Hidden (bench/e2e_throughput.sh): same reader and QoS, epochs only counted.
   s->add_flag("--null-sink", p->flags.null_sink, "")->group("");
   return [p] {
