@@ -33,3 +33,14 @@ if(SIM_TEST_SOURCES)
 endif()
 add_subdirectory(interop)
 add_subdirectory(security)
+
+# Service units tested on their own (sources compiled in until the services become libraries).
+file(GLOB SERVICES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/services/*.cpp)
+add_executable(services_tests ${SERVICES_TEST_SOURCES}
+  ${PROJECT_SOURCE_DIR}/services/server/sender_positions.cpp
+  ${PROJECT_SOURCE_DIR}/services/server/fix_record.cpp)
+target_include_directories(services_tests PRIVATE ${PROJECT_SOURCE_DIR}/services)
+target_link_libraries(services_tests PRIVATE urbantoll::gnss urbantoll::tolling urbantoll::proto urbantoll_warnings
+  GTest::gtest_main)
+target_compile_definitions(services_tests PRIVATE URBANTOLL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(services_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
