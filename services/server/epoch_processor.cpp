@@ -46,8 +46,8 @@ void EpochProcessor::tick(Clock::time_point now) {
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ctx_.idle_timeout_s));
   if (now - last_sweep_ < std::max<Clock::duration>(timeout / 10, std::chrono::seconds(1))) return;
   last_sweep_ = now;
-  const std::size_t n =
-      vehicles_.evict_idle(now - timeout, [this](const std::string& id, const VehicleState& v) {
+  const std::size_t n = vehicles_.evict_idle(
+      now - timeout, ctx_.store->answered(), [this](const std::string& id, const VehicleState& v) {
         if (v.has_fix_instance)
           ctx_.publisher->forget(id);  // frees the fix writer's instance of that vehicle
       });
@@ -155,7 +155,7 @@ void EpochProcessor::store(const std::string& id, const dds::GnssEpoch& s, Vehic
   // Published by the store once committed (serve_command): a fix a vehicle receives is stored.
   dds::PositionFix out;
   service::to_dds(id, s.sequence_number(), fix, s.sent_time_s(), out);
-  ctx_.store->append(to_record(out, store_time_ns(epoch_)));
+  v.store_ticket = ctx_.store->append(to_record(out, store_time_ns(epoch_)));
   v.has_fix_instance = true;
 }
 

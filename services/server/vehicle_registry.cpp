@@ -14,11 +14,11 @@ VehicleState& VehicleRegistry::create(const std::string& id) {
 }
 
 std::size_t VehicleRegistry::evict_idle(
-    std::chrono::steady_clock::time_point cutoff,
+    std::chrono::steady_clock::time_point cutoff, std::uint64_t answered,
     const std::function<void(const std::string&, const VehicleState&)>& on_evict) {
   std::size_t evicted = 0;
   for (auto it = vehicles_.begin(); it != vehicles_.end();) {
-    if (it->second.last_seen < cutoff) {
+    if (it->second.last_seen < cutoff && it->second.store_ticket <= answered) {
       if (on_evict) on_evict(it->first, it->second);
       it = vehicles_.erase(it);
       ++evicted;

@@ -22,8 +22,9 @@ struct VehicleState {
   std::chrono::steady_clock::time_point last_time_at;  // server clock when last_time was accepted
   std::chrono::steady_clock::time_point last_seen;     // server clock of its last accepted epoch
   WriterKey writer{};                                  // the DDS writer that speaks for this vehicle
-  bool has_fix_instance = false;  // a fix was written: its DDS instance is unregistered at eviction
-  bool engine_has_iono = false;   // the engine was built with valid Klobuchar coefficients
+  bool has_fix_instance = false;   // a fix was written: its DDS instance is unregistered at eviction
+  std::uint64_t store_ticket = 0;  // of its last fix row: evicted only once the store answered it
+  bool engine_has_iono = false;    // the engine was built with valid Klobuchar coefficients
   std::unique_ptr<gnss::PositionEngine> engine;
 };
 
@@ -34,9 +35,11 @@ class VehicleRegistry {
   /// Creates the state of a vehicle whose first epoch was accepted.
   VehicleState& create(const std::string& id);
   std::size_t size() const { return count_.load(std::memory_order_relaxed); }
-  /// Removes every vehicle not heard since `cutoff`, calling on_evict(id, state) for each; returns
-  /// how many. A vehicle that comes back starts afresh (new engine, checks from its next epoch).
-  std::size_t evict_idle(std::chrono::steady_clock::time_point cutoff,
+  /// Removes every vehicle not heard since `cutoff` whose last fix row the store has answered
+  /// (store_ticket <= answered: its fix is published, so its DDS instance exists to unregister),
+  /// calling on_evict(id, state) for each; returns how many. A vehicle that comes back starts
+  /// afresh (new engine, checks from its next epoch).
+  std::size_t evict_idle(std::chrono::steady_clock::time_point cutoff, std::uint64_t answered,
                          const std::function<void(const std::string&, const VehicleState&)>& on_evict);
 
  private:

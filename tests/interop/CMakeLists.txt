@@ -29,3 +29,9 @@ add_test(NAME interop.cyclone_to_fastdds
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.sh $<TARGET_FILE:cyclone_publisher>
           $<TARGET_FILE:fastdds_interop_reader> 81)
 set_tests_properties(interop.cyclone_to_fastdds PROPERTIES TIMEOUT 180)
+
+# Hostile-input tool (tests/cli/e2e_hostile.sh): hand-made GnssEpoch samples from a second
+# participant (future times, sequence 2^64-1, forged satellite positions, bad weeks, evil ids, many ids).
+add_executable(hostile_publisher hostile_publisher.c rinex_obs.c)
+set_target_properties(hostile_publisher PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(hostile_publisher PRIVATE urbantoll_cyclone_proto urbantoll_warnings m)

@@ -285,17 +285,23 @@ SqliteFixStore::~SqliteFixStore() {
   writer_.join();
 }
 
-void SqliteFixStore::append(FixRecord record) {
+std::uint64_t SqliteFixStore::append(FixRecord record) {
   Lock lock(mutex_);
   space_cv_.wait(lock, [&] { return queue_.size() + in_flight_ < options_.max_queued_rows || stop_; });
   if (stop_) {  // only while the store is destroyed: the writer is gone
     ++failed_;
-    return;
+    return 0;
   }
   const bool was_empty = queue_.empty();
   queue_.push_back({std::move(record), Clock::now()});
   ++appended_;
   if (was_empty || queue_.size() >= options_.batch_rows) work_cv_.notify_one();
+  return appended_;
+}
+
+std::uint64_t SqliteFixStore::answered() const {
+  std::lock_guard lock(mutex_);
+  return processed_;
 }
 
 bool SqliteFixStore::flush(std::chrono::milliseconds timeout) {

@@ -42,11 +42,11 @@ struct StoreSummary {
 
 /// Health of the back end, read by the server's /metrics and /health.
 struct StoreHealth {
-  bool healthy = true;               // false while commits fail (rows are kept and retried)
-  std::uint64_t commit_failures = 0; // failed commit attempts so far (each is retried)
-  std::string last_error;            // of the last failed attempt, empty when none
-  std::size_t queued = 0;            // rows appended, not yet committed
-  double oldest_queued_s = 0.0;      // age of the oldest queued row
+  bool healthy = true;                // false while commits fail (rows are kept and retried)
+  std::uint64_t commit_failures = 0;  // failed commit attempts so far (each is retried)
+  std::string last_error;             // of the last failed attempt, empty when none
+  std::size_t queued = 0;             // rows appended, not yet committed
+  double oldest_queued_s = 0.0;       // age of the oldest queued row
 };
 
 /// Asynchronous fix sink. append() may be called from any thread; rows are written in batches.
@@ -57,7 +57,11 @@ class FixStore {
  public:
   virtual ~FixStore() = default;
   /// Queues a row; returns at once (blocks only when the back end is far behind or failing).
-  virtual void append(FixRecord record) = 0;
+  /// Returns the row's ticket: once answered() reaches it, the row is committed and its commit
+  /// callback has run.
+  virtual std::uint64_t append(FixRecord record) = 0;
+  /// Rows, in append order, whose commit is done (committed, duplicate, or given up).
+  virtual std::uint64_t answered() const = 0;
   /// Returns true once every row appended before the call is committed; false if `timeout`
   /// passed first (the rows stay queued).
   virtual bool flush(std::chrono::milliseconds timeout = std::chrono::hours(24)) = 0;

@@ -58,7 +58,8 @@ class SqliteFixStore final : public FixStore {
   SqliteFixStore(const SqliteFixStore&) = delete;
   SqliteFixStore& operator=(const SqliteFixStore&) = delete;
 
-  void append(FixRecord record) override;
+  std::uint64_t append(FixRecord record) override;
+  std::uint64_t answered() const override;
   bool flush(std::chrono::milliseconds timeout = std::chrono::hours(24)) override;
   std::uint64_t stored() const override;
   std::uint64_t duplicates() const override;
