@@ -379,6 +379,31 @@ TEST(SqliteFixStore, RefusesAFileThatIsNotADatabase) {
   EXPECT_EQ(msg, db.path() + ": not an SQLite database");
 }
 
+// The server evicts a vehicle only once answered() reaches the ticket of its last row: by then the
+// row's commit callback (which publishes the fix) has run. Regression: evicting earlier left 2-3
+// of 10000 fix instances registered after their unregister.
+TEST(SqliteFixStore, TicketIsAnsweredOnlyAfterItsCallbackRan) {
+  TempDb db;
+  Errors errors;
+  SqliteFixStoreOptions o = small_disk(errors);
+  std::atomic<std::uint64_t> callbacks{0};
+  o.on_committed = [&](const FixRecord&, bool, double) { callbacks.fetch_add(1); };
+  SqliteFixStore store(db.path(), o);
+  std::uint64_t last = 0;
+  for (std::uint64_t s = 1; s <= 500; ++s) {
+    const std::uint64_t t = store.append(row("veh-1", s));
+    EXPECT_EQ(t, last + 1);
+    last = t;
+  }
+  ASSERT_TRUE(eventually([&] { return !store.health().healthy; }));  // the disk is full
+  EXPECT_LT(store.answered(), last);                                 // not every row answered
+  EXPECT_LE(store.answered(), callbacks.load());  // a callback runs before its row counts as answered
+  store.set_max_pages(100000);
+  ASSERT_TRUE(store.flush(10s));
+  EXPECT_EQ(store.answered(), last);
+  EXPECT_EQ(callbacks.load(), last);
+}
+
 TEST(SqliteFixStore, FullDatabaseKeepsEveryRowUntilThereIsRoom) {
   TempDb db;
   Errors errors;
