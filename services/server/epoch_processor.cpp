@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 
 #include "common/dds_convert.hpp"
 #include "gnss/solver/measurement_builder.hpp"

@@ -1,9 +1,14 @@
-// Writes PositionFix samples (DataWriter::write is thread-safe: every worker calls publish()).
+// Writes PositionFix samples and unregisters evicted vehicles' instances, one call at a time:
+// DataWriter::write is thread-safe, but the instance key is computed before the writer's lock, in
+// the generated type's getKey, which hashes into one MD5 state and buffer per type object.
+// Concurrent calls (the store thread publishing, a worker evicting) corrupted it: wrong instance
+// handles (2-3 of 10000 unregisters refused) and a heap corruption (glibc abort in sysmalloc).
 #pragma once
 
 #include <urbantoll.h>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <mutex>
 #include <string>
 
 #include "server/metrics.hpp"
@@ -20,6 +25,7 @@ class FixPublisher {
   void forget(const std::string& vehicle_id);
 
  private:
+  std::mutex mutex_;  // one writer call at a time (see above)
   eprosima::fastdds::dds::DataWriter* writer_;
   ServerMetrics& metrics_;
 };
