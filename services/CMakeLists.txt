@@ -11,4 +11,31 @@ else()
 endif()
 add_library(urbantoll::sim ALIAS sim)
 
+# The services as libraries, each unit-tested on its own (tests/services), composed by the thin
+# `urbantoll` program in services/cli: common (DDS conversions, security, log escaping), the fix
+# CSV of `solve` (also written by replay), server (everything `serve` runs but its command line)
+# and replay (likewise).
+add_library(service_common STATIC common/dds_convert.cpp common/dds_security.cpp)
+target_include_directories(service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(service_common PUBLIC urbantoll::gnss urbantoll::proto PRIVATE urbantoll_warnings)
+add_library(urbantoll::service_common ALIAS service_common)
+
+add_library(fix_csv STATIC cli/fix_writer.cpp)
+target_include_directories(fix_csv PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fix_csv PUBLIC urbantoll::gnss PRIVATE urbantoll_warnings)
+
+find_package(Threads REQUIRED)
+file(GLOB SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cpp)
+list(FILTER SERVER_SOURCES EXCLUDE REGEX "serve_command\\.cpp$")
+add_library(server STATIC ${SERVER_SOURCES})
+target_link_libraries(server PUBLIC urbantoll::service_common urbantoll::tolling spdlog::spdlog Threads::Threads
+  PRIVATE urbantoll_warnings nlohmann_json::nlohmann_json cpp-httplib)
+add_library(urbantoll::server ALIAS server)
+
+file(GLOB REPLAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/replay/*.cpp)
+list(FILTER REPLAY_SOURCES EXCLUDE REGEX "replay_command\\.cpp$")
+add_library(replay STATIC ${REPLAY_SOURCES})
+target_link_libraries(replay PUBLIC urbantoll::service_common fix_csv Threads::Threads PRIVATE urbantoll_warnings)
+add_library(urbantoll::replay ALIAS replay)
+
 add_subdirectory(cli)

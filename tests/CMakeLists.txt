@@ -7,6 +7,7 @@ target_link_libraries(gnss_tests PRIVATE urbantoll::gnss urbantoll_warnings GTes
 target_compile_definitions(gnss_tests PRIVATE
   URBANTOLL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   URBANTOLL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+target_include_directories(gnss_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 gtest_discover_tests(gnss_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 file(GLOB CLI_TEST_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
@@ -34,13 +35,9 @@ endif()
 add_subdirectory(interop)
 add_subdirectory(security)
 
-# Service units tested on their own (sources compiled in until the services become libraries).
+# Service libraries (services/common, server, replay) tested on their own.
 file(GLOB SERVICES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/services/*.cpp)
-add_executable(services_tests ${SERVICES_TEST_SOURCES}
-  ${PROJECT_SOURCE_DIR}/services/server/sender_positions.cpp
-  ${PROJECT_SOURCE_DIR}/services/server/fix_record.cpp)
-target_include_directories(services_tests PRIVATE ${PROJECT_SOURCE_DIR}/services)
-target_link_libraries(services_tests PRIVATE urbantoll::gnss urbantoll::tolling urbantoll::proto urbantoll_warnings
-  GTest::gtest_main)
+add_executable(services_tests ${SERVICES_TEST_SOURCES})
+target_link_libraries(services_tests PRIVATE urbantoll::server urbantoll::replay urbantoll_warnings GTest::gtest_main)
 target_compile_definitions(services_tests PRIVATE URBANTOLL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(services_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
