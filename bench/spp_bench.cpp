@@ -1,7 +1,7 @@
 // Throughput of single-epoch positioning on in-memory epochs (epochs/s; project target: SPP
 // >= 200k epochs/s per core). The UrbanNav Hong Kong 2019 drive (GPS + BeiDou, 1760 epochs at
 // 1 Hz, u-blox) is read once into memory; then
-//   (a) PositionEngine::solve in Spp mode over every epoch (measurement building + WLS + fix),
+//   (a) PositioningPipeline::solve in Spp mode over every epoch (measurement building + WLS + fix),
 //   (b) the same in Raim, Robust and Track modes,
 //   (c) solve_wls alone on MeasurementSets built once up front (seeded with the previous
 //       epoch's solution, as the engine does, and cold from the Earth's centre),
@@ -21,7 +21,7 @@
 #include "gnss/rinex/nav_reader.hpp"
 #include "gnss/rinex/obs_reader.hpp"
 #include "gnss/solver/measurement_builder.hpp"
-#include "gnss/solver/position_engine.hpp"
+#include "gnss/solver/positioning_pipeline.hpp"
 #include "gnss/solver/wls.hpp"
 
 namespace {
@@ -78,21 +78,23 @@ void set_epoch_counters(benchmark::State& state, const Dataset& d, std::size_t f
   state.counters["iterations"] = static_cast<double>(iterations) / (passes * epochs);
 }
 
-// (a), (b): the full pipeline of one receiver, epoch after epoch (the engine seeds each epoch
-// with the previous fix, so consecutive epochs are solved in order, as in `urbantoll solve`).
+// (a), (b): the full pipeline of one receiver, epoch after epoch (it seeds each epoch with the
+// previous fix, so consecutive epochs are solved in order, as in `urbantoll solve`). The names
+// stay BM_Engine_* so that figures compare with earlier runs (PositionEngine is now a facade).
 void engine_over_epochs(benchmark::State& state, SolveMode mode) {
   const Dataset& d = hk2019();
-  PositionEngineOptions options;
+  PipelineOptions options;
   options.mode = mode;
+  const SolveContext context{&d.nav};
   std::size_t fixes = 0, iterations = 0;
   for (auto _ : state) {
-    // A fresh engine per pass (its state: seed, C/N0 statistics, filter); its construction
-    // (integrity threshold tables) is a one-off per receiver and is not timed.
+    // A fresh pipeline per pass (its state: seed, C/N0 statistics, filter); its construction
+    // (estimators, integrity threshold tables) is a one-off per receiver and is not timed.
     state.PauseTiming();
-    PositionEngine engine(options, &d.nav);
+    PositioningPipeline pipeline(options);
     state.ResumeTiming();
     for (const ObsEpoch& e : d.epochs) {
-      const Fix fix = engine.solve(e);
+      const Fix fix = pipeline.solve(e, context);
       fixes += fix.has_position() ? 1 : 0;
       iterations += static_cast<std::size_t>(fix.iterations);
       benchmark::DoNotOptimize(fix.position_m.data());
@@ -109,8 +111,8 @@ void BM_Engine_Track(benchmark::State& state) { engine_over_epochs(state, SolveM
 
 // (c): the least-squares solver alone on measurements built up front.
 WlsOptions wls_options(const Dataset& d) {
-  WlsOptions o = PositionEngineOptions{}.wls;
-  o.gps_klobuchar = d.nav.gps_klobuchar;  // as PositionEngine does
+  WlsOptions o = PipelineOptions{}.wls;
+  o.gps_klobuchar = d.nav.gps_klobuchar;  // as the pipeline does with the snapshot of each call
   o.beidou_klobuchar = d.nav.beidou_klobuchar;
   return o;
 }

@@ -17,7 +17,7 @@
 #include "gnss/rinex/nav_reader.hpp"
 #include "gnss/rinex/obs_reader.hpp"
 #include "gnss/smartloc/smartloc_reader.hpp"
-#include "gnss/solver/position_engine.hpp"
+#include "gnss/solver/positioning_pipeline.hpp"
 #include "progress.hpp"
 
 namespace urbantoll::cli {
@@ -29,21 +29,21 @@ struct SolveArgs {
   std::string format = "rinex";
   std::string systems = "GRECJ";
   double elmask_deg = gnss::WlsOptions{}.elevation_mask_rad * gnss::kRadToDeg;
-  std::string mode = gnss::to_string(gnss::PositionEngineOptions{}.mode);
+  std::string mode = gnss::to_string(gnss::PipelineOptions{}.mode);
   std::string out = "-";
   std::string iono = "klobuchar";
   std::string tropo = "niell";
   std::string weight = "cn0";
-  double pfa = gnss::PositionEngineOptions{}.p_false_alarm;
-  double pmd = gnss::PositionEngineOptions{}.p_missed_detection;
-  int max_exclusions = gnss::PositionEngineOptions{}.max_exclusions;
+  double pfa = gnss::PipelineOptions{}.p_false_alarm;
+  double pmd = gnss::PipelineOptions{}.p_missed_detection;
+  int max_exclusions = gnss::WlsFdeOptions{}.max_exclusions;
   bool quiet = false;
   std::string residuals;  // per-satellite CSV, empty = none
   double sigma_cn0_m = gnss::WlsOptions{}.sigma_cn0_m;
   double cn0_ref_dbhz = gnss::WlsOptions{}.cn0_ref_dbhz;
   double cn0_decade_db = gnss::WlsOptions{}.cn0_decade_db;
-  double inlier_sigma = gnss::PositionEngineOptions{}.inlier_sigma;
-  int trials = gnss::PositionEngineOptions{}.consensus_trials;
+  double inlier_sigma = gnss::ConsensusOptions{}.inlier_sigma;
+  int trials = gnss::ConsensusOptions{}.trials;
 };
 
 /// Per-satellite residual rows, like RTKLIB's $SAT solution-status records.
@@ -83,8 +83,10 @@ class ResidualWriter {
 
 using service::split_commas;
 
-gnss::PositionEngineOptions engine_options(const SolveArgs& a) {
-  gnss::PositionEngineOptions o;
+/// Maps the flags onto the pipeline's options; their ranges are checked by the library
+/// (PipelineOptions::validate), so `solve` and `serve` refuse the same values with the same message.
+gnss::PipelineOptions pipeline_options(const SolveArgs& a) {
+  gnss::PipelineOptions o;
   o.mode = gnss::solve_mode_from_string(a.mode);
   o.build.system_mask = gnss::system_mask_from_string(a.systems);
   o.wls.elevation_mask_rad = a.elmask_deg * gnss::kDegToRad;
@@ -113,44 +115,45 @@ gnss::PositionEngineOptions engine_options(const SolveArgs& a) {
     o.wls.weighting = gnss::WeightModel::Uniform;
   else
     throw std::invalid_argument("--weight must be cn0, elevation, rtklib or uniform");
-  if (!(a.pfa > 0 && a.pfa < 1) || !(a.pmd > 0 && a.pmd < 1))
-    throw std::invalid_argument("--pfa and --pmd must be in (0, 1)");
   o.p_false_alarm = a.pfa;
   o.p_missed_detection = a.pmd;
-  o.max_exclusions = a.max_exclusions;
+  o.fde.max_exclusions = a.max_exclusions;
   o.wls.sigma_cn0_m = a.sigma_cn0_m;
   o.wls.cn0_ref_dbhz = a.cn0_ref_dbhz;
   o.wls.cn0_decade_db = a.cn0_decade_db;
-  o.inlier_sigma = a.inlier_sigma;
-  o.consensus_trials = a.trials;
+  o.consensus.inlier_sigma = a.inlier_sigma;
+  o.consensus.trials = a.trials;
   return o;
 }
 
 int run_solve(const SolveArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  gnss::PositionEngineOptions options = engine_options(a);
+  const gnss::PipelineOptions options = pipeline_options(a);
   const bool smartloc = a.format == "smartloc";
   if (!smartloc && a.format != "rinex") throw std::invalid_argument("--format must be rinex or smartloc");
 
+  gnss::PositioningPipeline pipeline(options);  // throws on invalid options, before any file is read
   gnss::NavStore nav;
   if (!smartloc) {
     if (a.nav.empty()) throw std::invalid_argument("--nav is required for RINEX input");
     for (const auto& f : split_commas(a.nav)) gnss::read_rinex_nav(f, nav);
     nav.finalize();
   }
-  gnss::PositionEngine engine(options, smartloc ? nullptr : &nav);
+  const gnss::SolveContext context{smartloc ? nullptr : &nav};
   FixWriter writer(a.out);
   ResidualWriter residuals(a.residuals);
   const std::uint64_t total = std::filesystem::file_size(a.obs);
   ProgressBar bar("solve", total);
   std::map<gnss::FixStatus, long> by_status;
+  std::map<gnss::FixReason, long> no_fix_by_reason;
   long epochs = 0;
   gnss::ObsEpoch epoch;
   auto handle = [&](std::uint64_t bytes) {
-    const gnss::Fix fix = engine.solve(epoch);
+    const gnss::Fix fix = pipeline.solve(epoch, context);
     writer.write(fix);
     residuals.write(fix);
     ++by_status[fix.status];
+    if (fix.status == gnss::FixStatus::None) ++no_fix_by_reason[fix.reason];
     ++epochs;
     bar.update(bytes);
   };
@@ -171,12 +174,21 @@ int run_solve(const SolveArgs& a) {
     std::fprintf(stderr, "solve: %ld epochs in %.3f s (%.0f epochs/s); fixes:", epochs, dt,
                  static_cast<double>(epochs) / dt);
     for (const auto& [s, n] : by_status) std::fprintf(stderr, " %s=%ld", gnss::to_string(s), n);
-    const auto& c = engine.build_counters();
+    const auto& c = pipeline.build_counters();
     std::fprintf(stderr,
                  "; observations %d, no ephemeris %d, bad range %d; epochs rejected: duplicate %ld, out of "
                  "order %ld\n",
-                 c.input, c.no_ephemeris, c.bad_range, engine.duplicate_epochs(),
-                 engine.out_of_order_epochs());
+                 c.input, c.no_ephemeris, c.bad_range, pipeline.duplicate_epochs(),
+                 pipeline.out_of_order_epochs());
+    if (!no_fix_by_reason.empty()) {
+      std::fputs("solve: epochs without a position:", stderr);
+      const char* sep = " ";
+      for (const auto& [r, n] : no_fix_by_reason) {
+        std::fprintf(stderr, "%s%s %ld", sep, gnss::to_string(r), n);
+        sep = ", ";
+      }
+      std::fputc('\n', stderr);
+    }
   }
   return 0;
 }

@@ -8,13 +8,13 @@
 
 #include "gnss/atmosphere/klobuchar.hpp"
 #include "gnss/atmosphere/troposphere.hpp"
+#include "gnss/core/constants.hpp"
 
 namespace urbantoll::gnss {
 namespace {
 
 constexpr double kC = 299792458.0;
-constexpr double kPiT = 3.14159265358979323846;
-constexpr double kDeg = kPiT / 180.0;
+constexpr double kDeg = kPi / 180.0;
 
 // Broadcast coefficients of the UrbanNav 2019 navigation files (hksc1180.19n / .19b headers).
 KlobucharCoefficients gps_coeffs() {
@@ -35,14 +35,14 @@ KlobucharCoefficients bds_coeffs() {
 // IS-GPS-200 §20.3.3.5.2.5, step by step in semicircles (angles handed to cos/sin in radians).
 double icd_gps_klobuchar_s(const KlobucharCoefficients& k, double gps_time_s, double lat_rad, double lon_rad,
                            double az_rad, double el_rad) {
-  const double E = el_rad / kPiT;  // semicircles
-  const double phi_u = lat_rad / kPiT;
-  const double lambda_u = lon_rad / kPiT;
+  const double E = el_rad / kPi;  // semicircles
+  const double phi_u = lat_rad / kPi;
+  const double lambda_u = lon_rad / kPi;
   const double psi = 0.0137 / (E + 0.11) - 0.022;
   double phi_i = phi_u + psi * std::cos(az_rad);
   phi_i = std::min(0.416, std::max(-0.416, phi_i));
-  const double lambda_i = lambda_u + psi * std::sin(az_rad) / std::cos(phi_i * kPiT);
-  const double phi_m = phi_i + 0.064 * std::cos((lambda_i - 1.617) * kPiT);
+  const double lambda_i = lambda_u + psi * std::sin(az_rad) / std::cos(phi_i * kPi);
+  const double phi_m = phi_i + 0.064 * std::cos((lambda_i - 1.617) * kPi);
   double t = 4.32e4 * lambda_i + gps_time_s;
   t = std::fmod(t, 86400.0);
   if (t < 0) t += 86400.0;
@@ -54,7 +54,7 @@ double icd_gps_klobuchar_s(const KlobucharCoefficients& k, double gps_time_s, do
   }
   if (per < 72000.0) per = 72000.0;
   if (amp < 0.0) amp = 0.0;
-  const double x = 2.0 * kPiT * (t - 50400.0) / per;
+  const double x = 2.0 * kPi * (t - 50400.0) / per;
   if (std::fabs(x) >= 1.57) return F * 5.0e-9;
   return F * (5.0e-9 + amp * (1.0 - x * x / 2.0 + x * x * x * x / 24.0));
 }
@@ -63,26 +63,26 @@ double icd_gps_klobuchar_s(const KlobucharCoefficients& k, double gps_time_s, do
 double icd_bds_klobuchar_s(const KlobucharCoefficients& k, double bdt_sow, double lat_rad, double lon_rad,
                            double az_rad, double el_rad) {
   const double R = 6378.0, h = 375.0;  // km
-  const double psi = kPiT / 2.0 - el_rad - std::asin(R / (R + h) * std::cos(el_rad));
+  const double psi = kPi / 2.0 - el_rad - std::asin(R / (R + h) * std::cos(el_rad));
   const double phi_m =
       std::asin(std::sin(lat_rad) * std::cos(psi) + std::cos(lat_rad) * std::sin(psi) * std::cos(az_rad));
   const double lambda_m = lon_rad + std::asin(std::sin(psi) * std::sin(az_rad) / std::cos(phi_m));
-  const double x = std::fabs(phi_m / kPiT);
+  const double x = std::fabs(phi_m / kPi);
   double a2 = k.alpha[0] + k.alpha[1] * x + k.alpha[2] * x * x + k.alpha[3] * x * x * x;
   double a4 = k.beta[0] + k.beta[1] * x + k.beta[2] * x * x + k.beta[3] * x * x * x;
   if (a2 < 0) a2 = 0;
   if (a4 >= 172800.0) a4 = 172800.0;
   if (a4 < 72000.0) a4 = 72000.0;
-  double t = std::fmod(bdt_sow + lambda_m * 43200.0 / kPiT, 86400.0);
+  double t = std::fmod(bdt_sow + lambda_m * 43200.0 / kPi, 86400.0);
   if (t < 0) t += 86400.0;
   const double iz =
-      std::fabs(t - 50400.0) < a4 / 4.0 ? 5e-9 + a2 * std::cos(2.0 * kPiT * (t - 50400.0) / a4) : 5e-9;
+      std::fabs(t - 50400.0) < a4 / 4.0 ? 5e-9 + a2 * std::cos(2.0 * kPi * (t - 50400.0) / a4) : 5e-9;
   const double ratio = R / (R + h) * std::cos(el_rad);
   return iz / std::sqrt(1.0 - ratio * ratio);
 }
 
 double obliquity_gps(double el_rad) {
-  const double e = el_rad / kPiT;
+  const double e = el_rad / kPi;
   return 1.0 + 16.0 * std::pow(0.53 - e, 3.0);
 }
 
@@ -137,7 +137,7 @@ TEST(Klobuchar, GpsDaytimePeakAtFourteenLocal) {
     const double psi = 0.0137 / 0.61 - 0.022;
     const double phi_i = std::min(0.416, s.lat_deg / 180.0 + psi);
     const double lambda_i = s.lon_deg / 180.0;
-    const double phi_m = phi_i + 0.064 * std::cos((lambda_i - 1.617) * kPiT);
+    const double phi_m = phi_i + 0.064 * std::cos((lambda_i - 1.617) * kPi);
     const double amp = std::max(0.0, k.alpha[0] + k.alpha[1] * phi_m + k.alpha[2] * phi_m * phi_m +
                                          k.alpha[3] * phi_m * phi_m * phi_m);
     const double tow = std::fmod(50400.0 - 43200.0 * lambda_i + 86400.0, 86400.0) + 86400.0;

@@ -15,9 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "gnss/core/constants.hpp"
 #include "gnss/core/error.hpp"
 #include "gnss/eval/accuracy.hpp"
 #include "gnss/eval/truth.hpp"
+#include "test_support.hpp"
 
 namespace urbantoll::gnss {
 namespace {
@@ -28,7 +30,7 @@ const std::string kSmartLocGt = kData + "/smartloc-berlin-potsdamer-platz/Berlin
 
 Eigen::Vector3d ecef_from_degrees(double lat_deg, double lon_deg, double h) {
   const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2 - f);
-  const double lat = lat_deg * 3.14159265358979323846 / 180.0, lon = lon_deg * 3.14159265358979323846 / 180.0;
+  const double lat = lat_deg * kDegToRad, lon = lon_deg * kDegToRad;
   const double n = a / std::sqrt(1 - e2 * std::sin(lat) * std::sin(lat));
   return {(n + h) * std::cos(lat) * std::cos(lon), (n + h) * std::cos(lat) * std::sin(lon),
           (n * (1 - e2) + h) * std::sin(lat)};
@@ -43,30 +45,14 @@ std::vector<std::string> lines_of(const std::string& path) {
   return out;
 }
 
-class TempFile {
- public:
-  explicit TempFile(const std::string& content) {
-    char name[] = "/tmp/eval_test_XXXXXX";
-    const int fd = mkstemp(name);
-    EXPECT_GE(fd, 0);
-    path_ = name;
-    const auto written = ::write(fd, content.data(), content.size());
-    EXPECT_EQ(written, static_cast<ssize_t>(content.size()));
-    ::close(fd);
-  }
-  ~TempFile() { std::remove(path_.c_str()); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using test::TempFile;
 
 long load_error_line(const std::string& content, TruthFormat fmt) {
   TempFile t(content);
   try {
-    Truth::load(t.path(), fmt);
+    Truth::load(t.str(), fmt);
   } catch (const ParseError& e) {
-    EXPECT_EQ(e.file(), t.path());
+    EXPECT_EQ(e.file(), t.str());
     return e.line();
   }
   return -1;
@@ -124,7 +110,7 @@ TEST(Truth, SmartLocFile) {
 TEST(Truth, CsvFormats) {
   // x,y,z with week, unsorted rows, extra column, CRLF line ends.
   TempFile xyz("week,tow,x,y,z,quality\r\n2051,20.5,1,2,3,9\r\n2051,10.0,4,5,6,9\r\n\r\n2052,15,7,8,9,1\r\n");
-  const Truth a = Truth::load(xyz.path(), TruthFormat::Csv);
+  const Truth a = Truth::load(xyz.str(), TruthFormat::Csv);
   ASSERT_EQ(a.points().size(), 3u);
   EXPECT_EQ(a.points()[0].key_s, 10.0);
   EXPECT_EQ(a.points()[0].position_m, Eigen::Vector3d(4, 5, 6));
@@ -132,7 +118,7 @@ TEST(Truth, CsvFormats) {
   EXPECT_EQ(a.points()[2].position_m, Eigen::Vector3d(1, 2, 3));
   // lat,lon,h in another column order, no week.
   TempFile geo("lat,h,lon,stamp\n22.30115538,6.59589290,114.17900033,3.25\n-33.5,100,151.0,1\n");
-  const Truth b = Truth::load(geo.path(), TruthFormat::Csv);
+  const Truth b = Truth::load(geo.str(), TruthFormat::Csv);
   ASSERT_EQ(b.points().size(), 2u);
   EXPECT_EQ(b.points()[1].week, -1);
   EXPECT_EQ(b.points()[1].key_s, 3.25);
@@ -169,7 +155,7 @@ TEST(Truth, CsvHeaderWithIncompleteXyzAndCompleteGeodetic) {
   // columns are used (or a ParseError), never a read of column -1.
   TempFile t("tow,x,lat,lon,h\n1,999,22.3,114.1,5\n");
   try {
-    const Truth tr = Truth::load(t.path(), TruthFormat::Csv);
+    const Truth tr = Truth::load(t.str(), TruthFormat::Csv);
     ASSERT_EQ(tr.points().size(), 1u);
     EXPECT_LT((tr.points()[0].position_m - ecef_from_degrees(22.3, 114.1, 5.0)).norm(), 1e-6);
   } catch (const ParseError&) {

@@ -20,7 +20,7 @@ double angle_diff(double a, double b) { return std::remainder(a - b, 2.0 * kPi);
 constexpr double kA = 6378137.0;
 constexpr double kF = 1.0 / 298.257223563;
 constexpr double kE2 = kF * (2.0 - kF);
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = kDegToRad;
 
 // Textbook forward transformation (prime vertical radius of curvature).
 Eigen::Vector3d closed_form_ecef(double lat, double lon, double h) {

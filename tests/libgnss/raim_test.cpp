@@ -15,34 +15,16 @@
 #include "gnss/integrity/chi_square.hpp"
 #include "gnss/solver/position_engine.hpp"
 #include "gnss/solver/wls.hpp"
+#include "test_support.hpp"
 
 namespace urbantoll::gnss {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-struct Frame {
-  Eigen::Vector3d rx, e, n, u;
-};
-
-Frame make_frame(double lat_deg, double lon_deg, double h) {
-  const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2 - f);
-  const double lat = lat_deg * kDeg, lon = lon_deg * kDeg;
-  const double nr = a / std::sqrt(1 - e2 * std::sin(lat) * std::sin(lat));
-  Frame fr;
-  fr.rx = {(nr + h) * std::cos(lat) * std::cos(lon), (nr + h) * std::cos(lat) * std::sin(lon),
-           (nr * (1 - e2) + h) * std::sin(lat)};
-  fr.e = {-std::sin(lon), std::cos(lon), 0.0};
-  fr.n = {-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat)};
-  fr.u = {std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
-  return fr;
-}
-
-struct SatSpec {
-  GnssSystem sys;
-  int prn;
-  double az_deg, el_deg;
-};
+using test::Frame;
+using test::hong_kong;
+using test::satellite_at;
+using test::SatSpec;
+constexpr double kDeg = kDegToRad;
 
 // Ten GPS and three BeiDou satellites over Hong Kong. (With only two BeiDou satellites a fault on
 // one of them would be unidentifiable: their residual-projector rows are proportional, so both
@@ -57,20 +39,6 @@ const std::vector<SatSpec> kSky = {
     {GnssSystem::Beidou, 21, 200.0, 30.0},
 };
 constexpr double kSigma = 1.5;
-
-const Frame& hong_kong() {
-  static const Frame f = make_frame(22.3, 114.18, 6.6);
-  return f;
-}
-
-Eigen::Vector3d satellite_at(const Frame& f, double az_deg, double el_deg) {
-  const double az = az_deg * kDeg, el = el_deg * kDeg;
-  const Eigen::Vector3d l =
-      std::cos(el) * std::sin(az) * f.e + std::cos(el) * std::cos(az) * f.n + std::sin(el) * f.u;
-  const double b = f.rx.dot(l);
-  const double d = -b + std::sqrt(b * b - f.rx.squaredNorm() + 26560e3 * 26560e3);
-  return f.rx + d * l;
-}
 
 MeasurementSet make_set(const Frame& f, const std::vector<double>& bias_m) {
   MeasurementSet ms;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gnss/rinex/obs_reader.hpp"
+#include "test_support.hpp"
 
 namespace urbantoll::gnss {
 namespace {
@@ -46,27 +47,7 @@ std::string join(const std::vector<std::string>& lines) {
   return s;
 }
 
-/// A file in the temp directory, removed when the object dies.
-class TempFile {
- public:
-  explicit TempFile(const std::string& content) {
-    static int counter = 0;
-    path_ = std::filesystem::temp_directory_path() /
-            ("rinex_obs_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".obs");
-    std::ofstream f(path_, std::ios::binary);
-    f << content;
-  }
-  ~TempFile() {
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
-  }
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using test::TempFile;
 
 std::vector<ObsEpoch> read_all(const std::filesystem::path& path, RinexObsOptions options = {}) {
   RinexObsReader reader(path, options);

@@ -10,30 +10,12 @@
 
 #include "gnss/rinex/obs_reader.hpp"
 #include "gnss/rinex/obs_writer.hpp"
+#include "test_support.hpp"
 
 namespace urbantoll::gnss {
 namespace {
 
-class TempPath {
- public:
-  TempPath() {
-    static int counter = 0;
-    path_ = std::filesystem::temp_directory_path() / ("rinex_obs_writer_test_" + std::to_string(::getpid()) +
-                                                      "_" + std::to_string(counter++) + ".obs");
-  }
-  ~TempPath() {
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
-  }
-  const std::filesystem::path& path() const { return path_; }
-  void write(const std::string& text) const {
-    std::ofstream f(path_, std::ios::binary);
-    f << text;
-  }
-
- private:
-  std::filesystem::path path_;
-};
+using TempPath = test::TempFile;
 
 SatObservation obs(GnssSystem sys, int prn, double p, double l, double d, double s, std::uint8_t lli = 0) {
   SatObservation o;

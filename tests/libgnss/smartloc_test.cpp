@@ -12,8 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "gnss/core/constants.hpp"
 #include "gnss/core/error.hpp"
 #include "gnss/smartloc/smartloc_reader.hpp"
+#include "test_support.hpp"
 
 namespace urbantoll::gnss {
 namespace {
@@ -110,7 +112,7 @@ TEST(SmartLoc, BerlinFirstEpochValues) {
     EXPECT_EQ(s.sat_position_m.x(), num(f[3]));
     EXPECT_EQ(s.sat_position_m.y(), num(f[4]));
     EXPECT_EQ(s.sat_position_m.z(), num(f[5]));
-    EXPECT_NEAR(s.elevation_hint_rad, num(f[8]) * 3.14159265358979323846 / 180.0, 1e-15);
+    EXPECT_NEAR(s.elevation_hint_rad, num(f[8]) * kPi / 180.0, 1e-15);
     EXPECT_EQ(s.cn0_dbhz, num(f[9]));
     EXPECT_TRUE(s.has_sat_position);
     EXPECT_TRUE(s.corrected);
@@ -125,23 +127,7 @@ TEST(SmartLoc, BerlinFirstEpochValues) {
 
 // --- synthetic files ---------------------------------------------------------------------------
 
-class TempFile {
- public:
-  explicit TempFile(const std::string& content) {
-    char name[] = "/tmp/smartloc_test_XXXXXX";
-    const int fd = mkstemp(name);
-    EXPECT_GE(fd, 0);
-    path_ = name;
-    const auto written = ::write(fd, content.data(), content.size());
-    EXPECT_EQ(written, static_cast<ssize_t>(content.size()));
-    ::close(fd);
-  }
-  ~TempFile() { std::remove(path_.c_str()); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using test::TempFile;
 
 std::string pr(const std::string& stamp, int id, int sys, const std::string& range = "21000000.5") {
   return "pseudorange3 " + stamp + " " + range + " 25 14567933.9 2809850.9 21875628.0 " + std::to_string(id) +
@@ -152,14 +138,14 @@ const std::string kOdom = "odom3 0.1 6.5 0 0 0 0 -0.0066 0.0025 0.0009 0.0009 4e
 // Reads to the end; returns the line of the ParseError (or -1 when none was thrown).
 long error_line(const std::string& content, std::string* message = nullptr) {
   TempFile t(content);
-  SmartLocReader r(t.path());
+  SmartLocReader r(t.str());
   ObsEpoch e;
   try {
     while (r.next(e)) {
     }
   } catch (const ParseError& err) {
     if (message) *message = err.what();
-    EXPECT_EQ(err.file(), t.path());
+    EXPECT_EQ(err.file(), t.str());
     return err.line();
   }
   return -1;
@@ -170,7 +156,7 @@ TEST(SmartLoc, WellFormedSyntheticFile) {
                               pr("1.5", 7, 32) + pr("1.5", 3, 8) + pr("1.5", 2, 16) + kOdom +
                               "odom3 2.25 7.25 0 0 0 0 0.125 0 0 0 0 0 0\n";
   TempFile t(content);
-  SmartLocReader r(t.path());
+  SmartLocReader r(t.str());
   ObsEpoch e;
   ASSERT_TRUE(r.next(e));
   EXPECT_EQ(e.stamp_s, 1.0);

@@ -15,48 +15,16 @@
 #include <vector>
 
 #include "gnss/core/constants.hpp"
+#include "test_support.hpp"
 
 namespace urbantoll::gnss {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-constexpr double kOrbitRadius_m = 26560e3;  // GPS/BDS MEO, ~20 200 km altitude
-
-struct Frame {
-  Eigen::Vector3d rx, e, n, u;
-};
-
-Frame make_frame(double lat_deg, double lon_deg, double h) {
-  const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2 - f);
-  const double lat = lat_deg * kDeg, lon = lon_deg * kDeg;
-  const double nr = a / std::sqrt(1 - e2 * std::sin(lat) * std::sin(lat));
-  Frame fr;
-  fr.rx = {(nr + h) * std::cos(lat) * std::cos(lon), (nr + h) * std::cos(lat) * std::sin(lon),
-           (nr * (1 - e2) + h) * std::sin(lat)};
-  fr.e = {-std::sin(lon), std::cos(lon), 0.0};
-  fr.n = {-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat)};
-  fr.u = {std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
-  return fr;
-}
-
-Eigen::Vector3d los_unit(const Frame& f, double az_deg, double el_deg) {
-  const double az = az_deg * kDeg, el = el_deg * kDeg;
-  return std::cos(el) * std::sin(az) * f.e + std::cos(el) * std::cos(az) * f.n + std::sin(el) * f.u;
-}
-
-// Point on the orbit sphere seen from the receiver at (az, el).
-Eigen::Vector3d satellite_at(const Frame& f, double az_deg, double el_deg) {
-  const Eigen::Vector3d l = los_unit(f, az_deg, el_deg);
-  const double b = f.rx.dot(l);
-  const double d = -b + std::sqrt(b * b - f.rx.squaredNorm() + kOrbitRadius_m * kOrbitRadius_m);
-  return f.rx + d * l;
-}
-
-struct SatSpec {
-  GnssSystem sys;
-  int prn;
-  double az_deg, el_deg;
-};
+using test::Frame;
+using test::make_frame;
+using test::satellite_at;
+using test::SatSpec;
+constexpr double kDeg = kDegToRad;
 
 const std::vector<SatSpec> kSky = {
     {GnssSystem::Gps, 1, 0.0, 75.0},       {GnssSystem::Gps, 3, 45.0, 30.0},

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "gnss/core/constants.hpp"
+
 namespace urbantoll::gnss {
 namespace {
 
@@ -134,7 +136,7 @@ double normal_quantile(double p) {
         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
   }
   const double e = 0.5 * std::erfc(-x / std::sqrt(2.0)) - p;
-  const double u = e * std::sqrt(2 * 3.14159265358979323846) * std::exp(x * x / 2);
+  const double u = e * std::sqrt(2 * kPi) * std::exp(x * x / 2);
   return x - u / (1 + x * u / 2);
 }
 

@@ -17,7 +17,7 @@ struct Projection {
   ResidualVector s_diag;  // diagonal of (I - H K)
 };
 
-Projection projection(const WlsSolution& s) {
+Projection projection(const LinearSystem& s) {
   const int n = static_cast<int>(s.residuals.size());
   const int m = static_cast<int>(s.design_enu.cols());
   DesignMatrix hw = s.design_enu;
@@ -36,7 +36,7 @@ Projection projection(const WlsSolution& s) {
 
 }  // namespace
 
-GlobalTest global_test(const WlsSolution& s, double p_fa) {
+GlobalTest global_test(const LinearSystem& s, double p_fa) {
   GlobalTest t;
   t.dof = s.used - s.unknowns;
   t.statistic = s.weighted_sse;
@@ -50,7 +50,7 @@ GlobalTest global_test(const WlsSolution& s, double p_fa) {
   return t;
 }
 
-GlobalTest global_test(const WlsSolution& s, const IntegrityThresholds& th) {
+GlobalTest global_test(const LinearSystem& s, const IntegrityThresholds& th) {
   GlobalTest t;
   t.dof = s.used - s.unknowns;
   t.statistic = s.weighted_sse;
@@ -63,7 +63,7 @@ GlobalTest global_test(const WlsSolution& s, const IntegrityThresholds& th) {
   return t;
 }
 
-StaticVector<double, kMaxSatsPerEpoch> normalized_residuals(const WlsSolution& s) {
+StaticVector<double, kMaxSatsPerEpoch> normalized_residuals(const LinearSystem& s) {
   StaticVector<double, kMaxSatsPerEpoch> w;
   const int n = static_cast<int>(s.residuals.size());
   if (n == 0) return w;
@@ -76,7 +76,7 @@ StaticVector<double, kMaxSatsPerEpoch> normalized_residuals(const WlsSolution& s
 }
 
 namespace {
-ProtectionLevels slope_levels(const WlsSolution& s, double sqrt_lambda) {
+ProtectionLevels slope_levels(const LinearSystem& s, double sqrt_lambda) {
   ProtectionLevels pl;
   const int n = static_cast<int>(s.residuals.size());
   const Projection p = projection(s);
@@ -94,12 +94,12 @@ ProtectionLevels slope_levels(const WlsSolution& s, double sqrt_lambda) {
 }
 }  // namespace
 
-ProtectionLevels slope_protection_levels(const WlsSolution& s, const GlobalTest& t, double p_md) {
+ProtectionLevels slope_protection_levels(const LinearSystem& s, const GlobalTest& t, double p_md) {
   if (t.dof <= 0 || !std::isfinite(t.threshold)) return ProtectionLevels{};
   return slope_levels(s, std::sqrt(noncentrality_for_missed_detection(t.threshold, t.dof, p_md)));
 }
 
-ProtectionLevels slope_protection_levels(const WlsSolution& s, const GlobalTest& t,
+ProtectionLevels slope_protection_levels(const LinearSystem& s, const GlobalTest& t,
                                          const IntegrityThresholds& th) {
   if (t.dof <= 0 || !std::isfinite(t.threshold)) return ProtectionLevels{};
   return slope_levels(s, std::sqrt(th.missed_detection_noncentrality(t.dof)));

@@ -1,5 +1,6 @@
 #include "gnss/integrity/thresholds.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "gnss/integrity/chi_square.hpp"
@@ -7,9 +8,11 @@
 namespace urbantoll::gnss {
 
 IntegrityThresholds::IntegrityThresholds(double p_false_alarm, double p_missed_detection)
-    : p_fa_(p_false_alarm), p_md_(p_missed_detection) {
+    : p_fa_(p_false_alarm), p_md_(p_missed_detection), horizontal_k_(0.0), vertical_k_(0.0) {
   if (!(p_fa_ > 0.0 && p_fa_ < 1.0) || !(p_md_ > 0.0 && p_md_ < 1.0))
     throw std::invalid_argument("integrity probabilities must be in (0, 1)");
+  horizontal_k_ = std::sqrt(-2.0 * std::log(p_md_));
+  vertical_k_ = normal_quantile(1.0 - p_md_ / 2.0);
 }
 
 void IntegrityThresholds::check(int dof) {

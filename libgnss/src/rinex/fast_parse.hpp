@@ -12,7 +12,7 @@
 
 namespace urbantoll::gnss::rinex_detail {
 
-enum class FieldStatus : std::uint8_t { Blank, Ok, Bad };
+using rinex_text::FieldStatus;
 
 using rinex_text::column;
 using rinex_text::is_blank;

@@ -17,13 +17,13 @@ constexpr bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 }  // namespace
 
-Field parse_real(std::string_view field, double& out) {
+FieldStatus parse_real(std::string_view field, double& out) {
   out = 0.0;
   const std::string_view s = trim(field);
-  if (s.empty()) return Field::Blank;
+  if (s.empty()) return FieldStatus::Blank;
   // A RINEX real is at most 19-22 characters; anything much longer is not a number we write.
   constexpr std::size_t kMaxChars = 40;
-  if (s.size() > kMaxChars) return Field::Bad;
+  if (s.size() > kMaxChars) return FieldStatus::Bad;
   char buf[kMaxChars + 1];
   std::size_t n = 0;
   std::size_t i = 0;
@@ -45,53 +45,53 @@ Field parse_real(std::string_view field, double& out) {
       break;
     }
   }
-  if (mantissa_digits == 0) return Field::Bad;
+  if (mantissa_digits == 0) return FieldStatus::Bad;
   if (i < s.size()) {
     const char c = s[i];
-    if (c != 'D' && c != 'd' && c != 'E' && c != 'e') return Field::Bad;
+    if (c != 'D' && c != 'd' && c != 'E' && c != 'e') return FieldStatus::Bad;
     buf[n++] = 'e';
     ++i;
     if (i < s.size() && (s[i] == '+' || s[i] == '-')) buf[n++] = s[i++];
     int exponent_digits = 0;
     for (; i < s.size(); ++i) {
-      if (!is_digit(s[i])) return Field::Bad;
+      if (!is_digit(s[i])) return FieldStatus::Bad;
       buf[n++] = s[i];
       ++exponent_digits;
     }
-    if (exponent_digits == 0) return Field::Bad;
+    if (exponent_digits == 0) return FieldStatus::Bad;
   }
   double v = 0.0;
   const auto [end, ec] = std::from_chars(buf, buf + n, v, std::chars_format::general);
-  if (ec != std::errc{} || end != buf + n || !std::isfinite(v)) return Field::Bad;
+  if (ec != std::errc{} || end != buf + n || !std::isfinite(v)) return FieldStatus::Bad;
   out = v;
-  return Field::Ok;
+  return FieldStatus::Ok;
 }
 
-Field parse_integer(std::string_view field, int& out) {
+FieldStatus parse_integer(std::string_view field, int& out) {
   out = 0;
   const std::string_view s = trim(field);
-  if (s.empty()) return Field::Blank;
+  if (s.empty()) return FieldStatus::Blank;
   std::size_t i = 0;
   bool negative = false;
   if (s[0] == '-' || s[0] == '+') {
     negative = s[0] == '-';
     i = 1;
   }
-  if (i == s.size() || s.size() - i > 9) return Field::Bad;
+  if (i == s.size() || s.size() - i > 9) return FieldStatus::Bad;
   int v = 0;
   for (; i < s.size(); ++i) {
-    if (!is_digit(s[i])) return Field::Bad;
+    if (!is_digit(s[i])) return FieldStatus::Bad;
     v = v * 10 + (s[i] - '0');
   }
   out = negative ? -v : v;
-  return Field::Ok;
+  return FieldStatus::Ok;
 }
 
 }  // namespace nav_fields
 
 std::optional<double> parse_rinex_real(std::string_view field) {
   double v = 0.0;
-  if (nav_fields::parse_real(field, v) == nav_fields::Field::Bad) return std::nullopt;
+  if (nav_fields::parse_real(field, v) == nav_fields::FieldStatus::Bad) return std::nullopt;
   return v;
 }
 

@@ -9,7 +9,7 @@
 
 namespace urbantoll::gnss::nav_fields {
 
-enum class Field { Blank, Ok, Bad };
+using rinex_text::FieldStatus;
 
 using rinex_text::column;
 using rinex_text::rest_of;
@@ -17,9 +17,9 @@ using rinex_text::trim;
 inline bool blank(std::string_view s) { return rinex_text::is_blank(s); }
 
 /// Fortran real ([sign]digits[.digits][(D|d|E|e)[sign]digits], spaces around). Blank: out = 0.
-Field parse_real(std::string_view field, double& out);
+FieldStatus parse_real(std::string_view field, double& out);
 
 /// Fortran integer ([sign]digits, at most 9 digits, spaces around). Blank: out = 0.
-Field parse_integer(std::string_view field, int& out);
+FieldStatus parse_integer(std::string_view field, int& out);
 
 }  // namespace urbantoll::gnss::nav_fields

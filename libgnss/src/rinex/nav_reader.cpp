@@ -16,7 +16,7 @@ namespace urbantoll::gnss {
 namespace {
 
 using nav_fields::column;
-using nav_fields::Field;
+using nav_fields::FieldStatus;
 using nav_fields::rest_of;
 using nav_fields::trim;
 
@@ -86,7 +86,7 @@ class NavParser {
   double real_at(std::size_t col, std::size_t width) const {
     double v = 0.0;
     const std::string_view f = column(line_, col, width);
-    if (nav_fields::parse_real(f, v) == Field::Bad) {
+    if (nav_fields::parse_real(f, v) == FieldStatus::Bad) {
       fail("bad number " + quoted(f) + " in columns " + std::to_string(col + 1) + "-" +
            std::to_string(col + width));
     }
@@ -97,8 +97,8 @@ class NavParser {
   int int_at(std::size_t col, std::size_t width, const char* what, bool blank_ok = false) const {
     int v = 0;
     const std::string_view f = column(line_, col, width);
-    const Field r = nav_fields::parse_integer(f, v);
-    if (r == Field::Bad || (r == Field::Blank && !blank_ok)) {
+    const FieldStatus r = nav_fields::parse_integer(f, v);
+    if (r == FieldStatus::Bad || (r == FieldStatus::Blank && !blank_ok)) {
       fail(std::string("bad ") + what + " " + quoted(f) + " in columns " + std::to_string(col + 1) + "-" +
            std::to_string(col + width));
     }
@@ -141,7 +141,7 @@ class NavParser {
     }
     double version = 0.0;
     const std::string_view vf = column(line_, 0, 9);
-    if (nav_fields::parse_real(vf, version) != Field::Ok) fail("bad RINEX version " + quoted(vf));
+    if (nav_fields::parse_real(vf, version) != FieldStatus::Ok) fail("bad RINEX version " + quoted(vf));
     version_centi_ = static_cast<int>(std::lround(version * 100.0));
     // Later 3.0x revisions could change record layouts (3.05 added a GLONASS line): refuse them.
     const bool known =

@@ -3,9 +3,13 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
 
 namespace urbantoll::gnss::rinex_text {
+
+/// Outcome of parsing one fixed-column field (obs and nav readers alike).
+enum class FieldStatus : std::uint8_t { Blank, Ok, Bad };
 
 /// Columns [first, first + width) of a line (0-based); columns past the end of the line are blank.
 inline std::string_view column(std::string_view line, std::size_t first, std::size_t width) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "gnss/core/constants.hpp"
 #include "gnss/core/error.hpp"
 
 namespace urbantoll::gnss {
@@ -102,7 +103,7 @@ void SmartLocReader::parse_pseudorange(SatObservation& obs, double& stamp) {
   obs.has_sat_position = true;
   obs.corrected = true;
   obs.sat_position_m = Eigen::Vector3d(v[4], v[5], v[6]);
-  obs.elevation_hint_rad = v[9] * 3.14159265358979323846 / 180.0;
+  obs.elevation_hint_rad = v[9] * kPi / 180.0;
   obs.cn0_dbhz = v[10];
 }
 

@@ -1,9 +1,10 @@
-// Receiver autonomous integrity monitoring on a WLS solution: chi-square global test, Baarda
+// Receiver autonomous integrity monitoring on a linearised solution: chi-square global test, Baarda
 // normalised residuals for exclusion, and slope-method horizontal/vertical protection levels.
 #pragma once
 
+#include "gnss/integrity/linear_system.hpp"
+#include "gnss/integrity/protection_levels.hpp"
 #include "gnss/integrity/thresholds.hpp"
-#include "gnss/solver/wls.hpp"
 
 namespace urbantoll::gnss {
 
@@ -13,23 +14,18 @@ struct GlobalTest {
   double threshold = 0.0;  // chi2 quantile at 1 - p_fa (infinite when dof = 0)
   bool passed = false;
 };
-GlobalTest global_test(const WlsSolution& s, double p_fa);
+GlobalTest global_test(const LinearSystem& s, double p_fa);
 /// Same, with the threshold taken from a precomputed table (the per-epoch path).
-GlobalTest global_test(const WlsSolution& s, const IntegrityThresholds& t);
+GlobalTest global_test(const LinearSystem& s, const IntegrityThresholds& t);
 
 /// |v_i| / sigma(v_i) for each used row (same order as s.row_index); sigma(v) from the residual
 /// covariance Sigma - H (H^T W H)^-1 H^T.
-StaticVector<double, kMaxSatsPerEpoch> normalized_residuals(const WlsSolution& s);
+StaticVector<double, kMaxSatsPerEpoch> normalized_residuals(const LinearSystem& s);
 
-struct ProtectionLevels {
-  double hpl_m = 0.0;
-  double vpl_m = 0.0;
-  bool available = false;  // false without redundancy
-};
 /// Slope method: PL = max_i slope_i * sqrt(lambda), lambda the non-centrality reaching p_md at
 /// the detection threshold of the global test.
-ProtectionLevels slope_protection_levels(const WlsSolution& s, const GlobalTest& t, double p_md);
-ProtectionLevels slope_protection_levels(const WlsSolution& s, const GlobalTest& t,
+ProtectionLevels slope_protection_levels(const LinearSystem& s, const GlobalTest& t, double p_md);
+ProtectionLevels slope_protection_levels(const LinearSystem& s, const GlobalTest& t,
                                          const IntegrityThresholds& th);
 
 }  // namespace urbantoll::gnss

@@ -19,11 +19,16 @@ class IntegrityThresholds {
   double detection_threshold(int dof) const;
   /// Non-centrality lambda with P(chi2(dof, lambda) <= threshold) = Pmd.
   double missed_detection_noncentrality(int dof) const;
+  /// Fault-free multipliers at Pmd: horizontal (Rayleigh, on the major semi-axis sigma) and
+  /// vertical (two-sided normal), for protection levels from a covariance.
+  double horizontal_multiplier() const { return horizontal_k_; }
+  double vertical_multiplier() const { return vertical_k_; }
 
  private:
   static void check(int dof);
 
   double p_fa_, p_md_;
+  double horizontal_k_, vertical_k_;
   mutable std::array<std::once_flag, kMaxSatsPerEpoch + 1> threshold_once_;
   mutable std::array<std::once_flag, kMaxSatsPerEpoch + 1> lambda_once_;
   mutable std::array<double, kMaxSatsPerEpoch + 1> threshold_{};

@@ -1,8 +1,10 @@
 // Doppler-aided robust tracking filter: position, velocity, one clock per constellation and a
 // common clock drift, updated from pseudoranges and Dopplers with iteratively reweighted gating.
+// The pseudorange/range-rate model is measurement_model.hpp's; protection levels filter_protection.hpp's.
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 
 #include "gnss/integrity/thresholds.hpp"
 #include "gnss/solver/measurement.hpp"
@@ -23,12 +25,13 @@ struct TrackingFilterOptions {
   int iterations = 6;
   double max_gap_s = 10.0;      // longer gaps restart the filter
   double clock_jump_m = 100.0;  // common pseudorange innovation taken as a clock jump
-  double p_false_alarm = 1e-3;
-  double p_missed_detection = 1e-3;
   /// Urban pseudorange errors are correlated in time (multipath, NLOS persist), which the filter's
   /// white-noise covariance ignores; protection levels inflate it by (1 + rho) / (1 - rho), the
   /// variance factor of an AR(1) error with rho = exp(-dt / correlation time).
   double error_correlation_time_s = 1.0;
+
+  /// Empty when the options are usable; otherwise a readable message naming the bad option.
+  std::string validate() const;
 };
 
 /// Outcome of one filter step.
@@ -54,11 +57,11 @@ class TrackingFilter {
   bool initialized() const { return initialized_; }
   void reset() { initialized_ = false; }
   /// Starts from a single-epoch solution (position and clocks), velocity unknown.
-  void initialize(const GpsTime& t, const WlsSolution& fix, const Eigen::Matrix3d& position_cov_ecef);
+  void initialize(const GpsTime& t, const PositionSolution& fix, const Eigen::Matrix3d& position_cov_ecef);
 
-  /// Predicts to time t and updates with the measurements; `models` gives the atmosphere and
-  /// sigmas per measurement (from a WLS solution on the same set, aligned with `ms`).
-  TrackingUpdate update(const GpsTime& t, const MeasurementSet& ms, const WlsSolution& models,
+  /// Predicts to time t and updates with the measurements; `models` gives the atmosphere, mask
+  /// and sigmas per measurement (from a WLS solution on the same set, aligned with `ms`).
+  TrackingUpdate update(const GpsTime& t, const MeasurementSet& ms, const MeasurementResults& models,
                         const WlsOptions& wls, const IntegrityThresholds& thresholds);
 
   Eigen::Vector3d position_m() const { return x_.head<3>(); }
@@ -69,10 +72,21 @@ class TrackingFilter {
 
  private:
   void predict(double dt);
+  void add_process_noise(double dt);
+  void align_clocks(const MeasurementSet& ms, const MeasurementResults& models,
+                    const StaticVector<bool, kMaxSatsPerEpoch>& usable);
+  bool iterate(const MeasurementSet& ms, const MeasurementResults& models, const WlsOptions& wls,
+               const StaticVector<bool, kMaxSatsPerEpoch>& usable,
+               StaticVector<double, kMaxSatsPerEpoch>& w_pr, StaticVector<double, kMaxSatsPerEpoch>& w_dop);
+  void assess(const MeasurementSet& ms, const MeasurementResults& models,
+              const StaticVector<bool, kMaxSatsPerEpoch>& usable,
+              const StaticVector<double, kMaxSatsPerEpoch>& w_pr,
+              const StaticVector<double, kMaxSatsPerEpoch>& w_dop, double dt,
+              const IntegrityThresholds& thresholds, TrackingUpdate& out) const;
+  double pr_residual(const Measurement& m, const MeasurementResult& model, const State& x,
+                     Eigen::Vector3d* e_out) const;
 
   TrackingFilterOptions options_;
-  double horizontal_k_ = 0.0;  // Rayleigh multiplier for Pmd
-  double vertical_k_ = 0.0;    // two-sided normal multiplier for Pmd
   bool initialized_ = false;
   GpsTime t_;
   State x_ = State::Zero();

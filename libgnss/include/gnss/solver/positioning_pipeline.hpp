@@ -1,0 +1,82 @@
+// The positioning pipeline of one receiver (vehicle): epoch in -> measurements -> estimator ->
+// integrity -> fix out, with the navigation snapshot passed per call. The new API (docs/architecture.md).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "gnss/ephemeris/nav_store.hpp"
+#include "gnss/integrity/thresholds.hpp"
+#include "gnss/obs/observation.hpp"
+#include "gnss/solver/cn0_reference.hpp"
+#include "gnss/solver/consensus_estimator.hpp"
+#include "gnss/solver/epoch_order.hpp"
+#include "gnss/solver/estimator.hpp"
+#include "gnss/solver/fix.hpp"
+#include "gnss/solver/measurement_builder.hpp"
+#include "gnss/solver/tracking_estimator.hpp"
+#include "gnss/solver/wls_fde_estimator.hpp"
+
+namespace urbantoll::gnss {
+
+/// Options of every stage, one struct per unit (Ceres style); defaults are the recommended
+/// configuration and `urbantoll solve`'s defaults.
+struct PipelineOptions {
+  SolveMode mode = SolveMode::Track;
+  MeasurementBuilderOptions build;
+  WlsOptions wls;
+  Cn0ReferenceOptions cn0_reference;
+  double p_false_alarm = 1e-3;  // per-epoch probability of a false alarm of the global test
+  double p_missed_detection = 1e-3;
+  WlsFdeOptions fde;  // Spp/Raim, and the check of Robust's consensus set (exclude is set by the mode)
+  ConsensusOptions consensus;  // Robust, and Track's single-epoch estimator
+  TrackingEstimatorOptions tracking;
+
+  /// Empty when every option is usable; otherwise a readable message naming the bad option.
+  std::string validate() const;
+};
+
+/// What a call may need besides the epoch; valid for the call only. (Next: the map context.)
+struct SolveContext {
+  const NavStore* nav = nullptr;  // ephemeris snapshot; null for pre-positioned input (smartLoc)
+};
+
+/// The estimator of `options.mode`, with its single-epoch estimator for Track.
+std::unique_ptr<Estimator> make_estimator(const PipelineOptions& options,
+                                          std::shared_ptr<const IntegrityThresholds> thresholds);
+
+class PositioningPipeline {
+ public:
+  /// Throws std::invalid_argument with options.validate()'s message. `thresholds` may be shared
+  /// by many pipelines (one per vehicle); built from the options if null or for other probabilities.
+  explicit PositioningPipeline(PipelineOptions options,
+                               std::shared_ptr<const IntegrityThresholds> thresholds = nullptr);
+
+  /// The fix of one epoch: refused (Rejected) unless later than the previous one; measurements
+  /// built on `context.nav`.
+  Fix solve(const ObsEpoch& epoch, const SolveContext& context);
+  /// Same, on measurements already built (by the caller, on its snapshot); no ordering check.
+  Fix solve_measurements(const MeasurementSet& ms, const GpsTime& time, double day_of_year,
+                         const SolveContext& context);
+
+  const PipelineOptions& options() const { return options_; }
+  const BuildCounters& build_counters() const { return counters_; }
+  long duplicate_epochs() const { return order_.duplicates(); }
+  long out_of_order_epochs() const { return order_.out_of_order(); }
+  /// C/N0 reference [dB-Hz] the weighting currently uses.
+  double cn0_reference_dbhz() const { return cn0_.reference_dbhz(); }
+
+ private:
+  Fix rejected(const ObsEpoch& epoch, EpochOrder::Verdict verdict) const;
+
+  PipelineOptions options_;
+  std::shared_ptr<const IntegrityThresholds> thresholds_;
+  std::unique_ptr<Estimator> estimator_;
+  Cn0Reference cn0_;
+  EpochOrder order_;
+  BuildCounters counters_;
+  WlsOptions epoch_wls_;  // this epoch's model: options_.wls + adapted C/N0 reference + Klobuchar
+  Eigen::Vector3d seed_m_{0, 0, 0};
+};
+
+}  // namespace urbantoll::gnss
