@@ -8,7 +8,6 @@
 #include <cstdlib>
 
 #include "common/dds_convert.hpp"
-#include "gnss/solver/measurement_builder.hpp"
 #include "server/fix_record.hpp"
 
 namespace urbantoll::server {
@@ -119,35 +118,23 @@ VehicleState& EpochProcessor::admit(const std::string& id, VehicleState* v, cons
 }
 
 gnss::Fix EpochProcessor::solve(VehicleState& v, Order order, const gnss::NavStore& nav) {
-  const bool iono = nav.gps_klobuchar.valid || nav.beidou_klobuchar.valid;
-  gnss::PositionEngineOptions o = ctx_.engine_options;
-  if (!o.wls.gps_klobuchar.valid) o.wls.gps_klobuchar = nav.gps_klobuchar;
-  if (!o.wls.beidou_klobuchar.valid) o.wls.beidou_klobuchar = nav.beidou_klobuchar;
-  gnss::MeasurementSet ms;
-  gnss::BuildCounters c;
-  gnss::build_measurements(epoch_, &nav, ctx_.engine_options.build, ms, &c);
-  if (c.input > 0 && c.no_ephemeris == c.input)
-    ctx_.metrics->epochs_without_ephemeris.fetch_add(1, std::memory_order_relaxed);
-  const double doy = epoch_.gps_time_valid ? gnss::day_of_year(epoch_.time) : 180.0;
-  gnss::Fix fix;
+  const gnss::SolveContext context{&nav};
   if (order == Order::Late) {
     // An epoch older than the vehicle's newest (re-sent after a restart) cannot enter its tracking
-    // filter: a single-epoch engine positions it, the vehicle's filter is left as it is.
+    // filter: a single-epoch pipeline positions it, the vehicle's own is left as it is.
+    gnss::PipelineOptions o = ctx_.pipeline_options;
     if (o.mode == gnss::SolveMode::Track) o.mode = gnss::SolveMode::Robust;
-    gnss::PositionEngine late(std::move(o), nullptr, ctx_.thresholds);
-    fix = late.solve_measurements(ms, epoch_.time, doy);
-  } else {
-    if (!v.engine || (iono && !v.engine_has_iono)) {
-      // Built without a NavStore: measurements are built here on the snapshot of this epoch, so an
-      // engine never holds a pointer to a snapshot that may be replaced.
-      v.engine = std::make_unique<gnss::PositionEngine>(std::move(o), nullptr, ctx_.thresholds);
-      v.engine_has_iono = iono;
-    }
-    fix = v.engine->solve_measurements(ms, epoch_.time, doy);
+    gnss::PositioningPipeline late(std::move(o), ctx_.thresholds);
+    return late.solve(epoch_, context);
   }
-  fix.stamp_s = epoch_.stamp_s;
-  fix.gps_time_valid = epoch_.gps_time_valid;
-  fix.satellites_in = static_cast<int>(epoch_.sats.size());
+  if (!v.pipeline)
+    v.pipeline = std::make_unique<gnss::PositioningPipeline>(ctx_.pipeline_options, ctx_.thresholds);
+  const gnss::BuildCounters before = v.pipeline->build_counters();
+  gnss::Fix fix = v.pipeline->solve(epoch_, context);
+  const gnss::BuildCounters& after = v.pipeline->build_counters();
+  const int input = after.input - before.input;
+  if (input > 0 && after.no_ephemeris - before.no_ephemeris == input)
+    ctx_.metrics->epochs_without_ephemeris.fetch_add(1, std::memory_order_relaxed);
   return fix;
 }
 

@@ -8,9 +8,9 @@
 #include <memory>
 
 #include "gnss/integrity/thresholds.hpp"
-#include "gnss/solver/position_engine.hpp"
+#include "gnss/solver/positioning_pipeline.hpp"
 #include "server/ephemeris_book.hpp"
-#include "server/fix_publisher.hpp"
+#include "server/fix_output.hpp"
 #include "server/metrics.hpp"
 #include "server/rejection_log.hpp"
 #include "server/sender_positions.hpp"
@@ -24,7 +24,7 @@ namespace urbantoll::server {
 
 /// Shared by every shard.
 struct ProcessingContext {
-  gnss::PositionEngineOptions engine_options;
+  gnss::PipelineOptions pipeline_options;  // checked (validate) by the caller
   std::shared_ptr<const gnss::IntegrityThresholds> thresholds;
   /// Epoch times later than the server clock plus this, or jumping ahead of their vehicle's last
   /// epoch by more than the server time elapsed plus this, are refused.
@@ -37,7 +37,7 @@ struct ProcessingContext {
   const WriterDirectory* writers = nullptr;
   ServerMetrics* metrics = nullptr;
   EphemerisBook* ephemerides = nullptr;
-  FixPublisher* publisher = nullptr;
+  FixOutput* publisher = nullptr;
   store::FixStore* store = nullptr;
   RejectionLog* log = nullptr;
   std::atomic<std::size_t>* vehicles_tracked = nullptr;  // over all shards

@@ -11,18 +11,19 @@
 #include <mutex>
 #include <string>
 
+#include "server/fix_output.hpp"
 #include "server/metrics.hpp"
 
 namespace urbantoll::server {
 
-class FixPublisher {
+class FixPublisher final : public FixOutput {
  public:
   FixPublisher(eprosima::fastdds::dds::DataWriter* writer, ServerMetrics& metrics)
       : writer_(writer), metrics_(metrics) {}
-  bool publish(dds::PositionFix& fix);
+  bool publish(dds::PositionFix& fix) override;
   /// Unregisters the vehicle's instance (an evicted vehicle): readers see it NOT_ALIVE and the
   /// writer drops its per-instance state.
-  void forget(const std::string& vehicle_id);
+  void forget(const std::string& vehicle_id) override;
 
  private:
   std::mutex mutex_;  // one writer call at a time (see above)

@@ -117,12 +117,13 @@ int run_serve(const ServerConfig& cfg) {
   }
   server::EphemerisBook book(std::move(nav));
 
-  gnss::PositionEngineOptions engine_options;
-  engine_options.mode = gnss::solve_mode_from_string(cfg.mode);
+  gnss::PipelineOptions pipeline_options;
+  pipeline_options.mode = gnss::solve_mode_from_string(cfg.mode);
+  if (const std::string why = pipeline_options.validate(); !why.empty()) throw std::invalid_argument(why);
   server::ProcessingContext ctx;
-  ctx.engine_options = engine_options;
-  ctx.thresholds = std::make_shared<const gnss::IntegrityThresholds>(engine_options.p_false_alarm,
-                                                                     engine_options.p_missed_detection);
+  ctx.pipeline_options = pipeline_options;
+  ctx.thresholds = std::make_shared<const gnss::IntegrityThresholds>(pipeline_options.p_false_alarm,
+                                                                     pipeline_options.p_missed_detection);
   ctx.time_window_s = cfg.time_window_s;
   ctx.idle_timeout_s = cfg.idle_timeout_s;
   ctx.max_vehicles = cfg.max_vehicles;

@@ -1,6 +1,6 @@
 // Per-vehicle state of one shard (used by that shard's worker only; the count is atomic for
 // the metrics). Kept small: ordering checks, the writer bound to the vehicle, when it was last
-// heard, and the vehicle's PositionEngine (~2.7 KB); idle vehicles are evicted.
+// heard, and the vehicle's PositioningPipeline; idle vehicles are evicted.
 #pragma once
 
 #include <atomic>
@@ -11,7 +11,7 @@
 #include <string>
 #include <unordered_map>
 
-#include "gnss/solver/position_engine.hpp"
+#include "gnss/solver/positioning_pipeline.hpp"
 #include "server/writer_directory.hpp"
 
 namespace urbantoll::server {
@@ -24,8 +24,7 @@ struct VehicleState {
   WriterKey writer{};                                  // the DDS writer that speaks for this vehicle
   bool has_fix_instance = false;   // a fix was written: its DDS instance is unregistered at eviction
   std::uint64_t store_ticket = 0;  // of its last fix row: evicted only once the store answered it
-  bool engine_has_iono = false;    // the engine was built with valid Klobuchar coefficients
-  std::unique_ptr<gnss::PositionEngine> engine;
+  std::unique_ptr<gnss::PositioningPipeline> pipeline;  // created with the first accepted epoch
 };
 
 class VehicleRegistry {

@@ -30,12 +30,22 @@ void WriterDirectory::on_publisher_discovery(eprosima::fastdds::dds::DomainParti
   const rtps::WriterProxyData& w = info.info;
   if (w.topicName().to_string() != epoch_topic_) return;
   const WriterKey key = writer_key(rtps::InstanceHandle_t(w.guid()));
+  if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER)
+    remove(key);
+  else
+    record(key, w.m_qos.m_partition.names());
+}
+
+void WriterDirectory::record(const WriterKey& writer, std::vector<std::string> partitions) {
+  // The default partition named explicitly ("") is no partition.
+  partitions.erase(std::remove(partitions.begin(), partitions.end(), std::string()), partitions.end());
   std::lock_guard lock(mutex_);
-  if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
-    if (writers_.erase(key) > 0) ++removals_;
-    return;
-  }
-  writers_[key].partitions = w.m_qos.m_partition.names();
+  writers_[writer].partitions = std::move(partitions);
+}
+
+void WriterDirectory::remove(const WriterKey& writer) {
+  std::lock_guard lock(mutex_);
+  if (writers_.erase(writer) > 0) ++removals_;
 }
 
 WriterDirectory::Partitions WriterDirectory::names(const WriterKey& writer, std::string_view vehicle) const {

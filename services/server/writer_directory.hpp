@@ -27,6 +27,11 @@ class WriterDirectory : public eprosima::fastdds::dds::DomainParticipantListener
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
 
+  /// What discovery reports, also callable directly (tests): a writer and its partitions, or its
+  /// removal.
+  void record(const WriterKey& writer, std::vector<std::string> partitions);
+  void remove(const WriterKey& writer);
+
   enum class Partitions { Unknown, None, Named, NotNamed };
   /// Whether `vehicle` is one of the writer's partitions (None: the writer has no partitions;
   /// Unknown: the writer is not (or no longer) known).
