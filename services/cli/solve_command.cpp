@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "common/positioning_settings.hpp"
 #include "common/split_list.hpp"
 #include "fix_writer.hpp"
 #include "gnss/core/constants.hpp"
@@ -27,23 +28,10 @@ struct SolveArgs {
   std::string obs;
   std::string nav;
   std::string format = "rinex";
-  std::string systems = "GRECJ";
-  double elmask_deg = gnss::WlsOptions{}.elevation_mask_rad * gnss::kRadToDeg;
-  std::string mode = gnss::to_string(gnss::PipelineOptions{}.mode);
   std::string out = "-";
-  std::string iono = "klobuchar";
-  std::string tropo = "niell";
-  std::string weight = "cn0";
-  double pfa = gnss::PipelineOptions{}.p_false_alarm;
-  double pmd = gnss::PipelineOptions{}.p_missed_detection;
-  int max_exclusions = gnss::WlsFdeOptions{}.max_exclusions;
   bool quiet = false;
-  std::string residuals;  // per-satellite CSV, empty = none
-  double sigma_cn0_m = gnss::WlsOptions{}.sigma_cn0_m;
-  double cn0_ref_dbhz = gnss::WlsOptions{}.cn0_ref_dbhz;
-  double cn0_decade_db = gnss::WlsOptions{}.cn0_decade_db;
-  double inlier_sigma = gnss::ConsensusOptions{}.inlier_sigma;
-  int trials = gnss::ConsensusOptions{}.trials;
+  std::string residuals;                     // per-satellite CSV, empty = none
+  service::PositioningSettings positioning;  // the options `serve` shares (common/positioning_settings)
 };
 
 /// Per-satellite residual rows, like RTKLIB's $SAT solution-status records.
@@ -83,52 +71,9 @@ class ResidualWriter {
 
 using service::split_commas;
 
-/// Maps the flags onto the pipeline's options; their ranges are checked by the library
-/// (PipelineOptions::validate), so `solve` and `serve` refuse the same values with the same message.
-gnss::PipelineOptions pipeline_options(const SolveArgs& a) {
-  gnss::PipelineOptions o;
-  o.mode = gnss::solve_mode_from_string(a.mode);
-  o.build.system_mask = gnss::system_mask_from_string(a.systems);
-  o.wls.elevation_mask_rad = a.elmask_deg * gnss::kDegToRad;
-  if (a.iono == "klobuchar")
-    o.wls.iono = gnss::IonoModel::Klobuchar;
-  else if (a.iono == "none")
-    o.wls.iono = gnss::IonoModel::None;
-  else
-    throw std::invalid_argument("--iono must be klobuchar or none");
-  if (a.tropo == "niell") {
-    o.wls.tropo_mapping = gnss::TropoMapping::Niell;
-  } else if (a.tropo == "saastamoinen") {  // RTKLIB's single-mode model: 1/cos(z) mapping
-    o.wls.tropo_mapping = gnss::TropoMapping::Cosecant;
-  } else if (a.tropo == "none") {
-    o.wls.troposphere = false;
-  } else {
-    throw std::invalid_argument("--tropo must be niell, saastamoinen or none");
-  }
-  if (a.weight == "elevation")
-    o.wls.weighting = gnss::WeightModel::Elevation;
-  else if (a.weight == "cn0")
-    o.wls.weighting = gnss::WeightModel::Cn0;
-  else if (a.weight == "rtklib")
-    o.wls.weighting = gnss::WeightModel::Rtklib;
-  else if (a.weight == "uniform")
-    o.wls.weighting = gnss::WeightModel::Uniform;
-  else
-    throw std::invalid_argument("--weight must be cn0, elevation, rtklib or uniform");
-  o.p_false_alarm = a.pfa;
-  o.p_missed_detection = a.pmd;
-  o.fde.max_exclusions = a.max_exclusions;
-  o.wls.sigma_cn0_m = a.sigma_cn0_m;
-  o.wls.cn0_ref_dbhz = a.cn0_ref_dbhz;
-  o.wls.cn0_decade_db = a.cn0_decade_db;
-  o.consensus.inlier_sigma = a.inlier_sigma;
-  o.consensus.trials = a.trials;
-  return o;
-}
-
 int run_solve(const SolveArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  const gnss::PipelineOptions options = pipeline_options(a);
+  const gnss::PipelineOptions options = service::to_pipeline_options(a.positioning);
   const bool smartloc = a.format == "smartloc";
   if (!smartloc && a.format != "rinex") throw std::invalid_argument("--format must be rinex or smartloc");
 
@@ -203,33 +148,11 @@ std::function<int()> add_solve_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   s->add_option("--nav", args->nav, "Navigation file(s), comma-separated (RINEX 2/3; not for smartLoc)");
   s->add_option("--format", args->format, "Input format: rinex | smartloc")->capture_default_str();
-  s->add_option("--systems", args->systems, "Constellations to use: letters of GRECJ")->capture_default_str();
-  s->add_option("--elmask", args->elmask_deg, "Elevation mask [deg]")->capture_default_str();
-  s->add_option("--mode", args->mode, "spp | raim | robust | track")->capture_default_str();
   s->add_option("--out", args->out, "Output: fixes.csv, fixes.geojson, or - for CSV on stdout")
       ->capture_default_str();
-  s->add_option("--iono", args->iono, "Ionosphere: klobuchar | none")->capture_default_str();
-  s->add_option(
-       "--tropo", args->tropo,
-       "Troposphere: niell (Saastamoinen + Niell mapping) | saastamoinen (1/cos z, as RTKLIB) | none")
-      ->capture_default_str();
-  s->add_option("--weight", args->weight, "Weighting: cn0 | elevation | rtklib | uniform")
-      ->capture_default_str();
-  s->add_option("--pfa", args->pfa, "RAIM false-alarm probability")->capture_default_str();
-  s->add_option("--pmd", args->pmd, "RAIM missed-detection probability")->capture_default_str();
-  s->add_option("--max-exclusions", args->max_exclusions, "RAIM exclusions per epoch at most")
-      ->capture_default_str();
-  s->add_option("--sigma-cn0", args->sigma_cn0_m, "C/N0 weighting: sigma [m] at --cn0-ref")
-      ->capture_default_str();
-  s->add_option("--cn0-ref", args->cn0_ref_dbhz, "C/N0 weighting: reference C/N0 [dBHz]")
-      ->capture_default_str();
-  s->add_option("--cn0-decade", args->cn0_decade_db,
-                "C/N0 weighting: dB below the reference per tenfold sigma")
-      ->capture_default_str();
-  s->add_option("--inlier-sigma", args->inlier_sigma, "Robust mode: consistency bound in sigmas")
-      ->capture_default_str();
-  s->add_option("--trials", args->trials, "Robust mode: satellite subsets tried per epoch")
-      ->capture_default_str();
+  const auto positioning = service::positioning_options<SolveArgs>(
+      [](SolveArgs& a) -> service::PositioningSettings& { return a.positioning; });
+  for (const auto& o : positioning) o.add_flag(*s, *args);
   s->add_option("--residuals", args->residuals, "Also write per-satellite residuals (CSV) to this file");
   s->add_flag("--quiet", args->quiet, "No summary on stderr");
   return [args] { return run_solve(*args); };

@@ -12,8 +12,8 @@ namespace urbantoll::server {
 namespace fdds = eprosima::fastdds::dds;
 
 EpochSubscriber::EpochSubscriber(fdds::DataReader* reader, ShardPool& pool, ServerMetrics& metrics,
-                                 bool null_sink)
-    : reader_(reader), pool_(pool), metrics_(metrics), null_sink_(null_sink) {
+                                 bool null_sink, const WriterDirectory* writers)
+    : reader_(reader), pool_(pool), metrics_(metrics), null_sink_(null_sink), writers_(writers) {
   reader_->set_listener(&signal_, fdds::StatusMask::data_available());
   thread_ = std::thread([this] { run(); });
 }
@@ -51,6 +51,15 @@ void EpochSubscriber::count_dds_rejections() {
       reader_->get_qos().resource_limits().max_instances);
 }
 
+void EpochSubscriber::await_discovery(const WriterKey& writer) {
+  if (!writers_ || writers_->alive(writer) || awaited_.count(writer)) return;
+  if (awaited_.size() >= 4096) awaited_.clear();
+  awaited_.insert(writer);
+  const auto deadline = std::chrono::steady_clock::now() + kDiscoveryWait;
+  while (!writers_->alive(writer) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+}
+
 void EpochSubscriber::run() {
   // Taken in batches with loans: each take walks the reader history (Fast DDS 2.9), so one
   // sample per call fell behind at a few thousand epochs/s and the history grew.
@@ -75,6 +84,7 @@ void EpochSubscriber::run() {
         item.sample = data[i];
         item.taken = taken;
         std::memcpy(item.writer.data(), infos[i].publication_handle.value, item.writer.size());
+        await_discovery(item.writer);
         open = pool_.push(std::move(item));
       }
       reader_->return_loan(data, infos);

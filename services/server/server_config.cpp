@@ -2,12 +2,97 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 
-#include "gnss/solver/position_engine.hpp"
-
 namespace urbantoll::server {
+namespace {
+
+using Opt = service::Option<ServerConfig>;
+
+template <class T, class Access>
+Opt opt(const char* key, const char* help, Access access) {
+  return service::option<ServerConfig, T>(key, help, access);
+}
+
+/// `nav`: a comma-separated string on the command line and in JSON, or a JSON array.
+Opt nav_option() {
+  Opt o;
+  o.key = "nav";
+  o.help = "Navigation file(s), comma-separated, read at start";
+  o.add_flag = [help = o.help](CLI::App& app, ServerConfig& c) {
+    return app.add_option("--nav", c.nav, help)->delimiter(',');
+  };
+  o.read_json = [](const nlohmann::json& v, ServerConfig& c) {
+    c.nav = v.is_array() ? v.get<std::vector<std::string>>() : split_commas(v.get<std::string>());
+  };
+  o.copy = [](const ServerConfig& from, ServerConfig& to) { to.nav = from.nav; };
+  return o;
+}
+
+std::vector<Opt> make_options() {
+  std::vector<Opt> t = {
+      opt<int>(
+          "domain", "DDS domain id", [](ServerConfig & c) -> auto& { return c.domain; }),
+      opt<std::string>(
+          "db", "SQLite fix store", [](ServerConfig & c) -> auto& { return c.db; }),
+      opt<int>(
+          "workers", "Worker threads (vehicles are sharded over them)",
+          [](ServerConfig & c) -> auto& { return c.workers; }),
+      opt<int>(
+          "metrics-port", "Prometheus /metrics and /health port on 127.0.0.1, 0 = off",
+          [](ServerConfig & c) -> auto& { return c.metrics_port; }),
+      nav_option(),
+  };
+  const auto positioning = service::positioning_options<ServerConfig>(
+      [](ServerConfig& c) -> service::PositioningSettings& { return c.positioning; });
+  t.insert(t.end(), positioning.begin(), positioning.end());
+  const std::vector<Opt> rest = {
+      opt<std::string>(
+          "profile", "Fast DDS XML profiles file (e.g. deploy/dds/profiles.xml)",
+          [](ServerConfig & c) -> auto& { return c.profile; }),
+      opt<double>(
+          "duration", "Stop after this many seconds (0 = until SIGINT/SIGTERM)",
+          [](ServerConfig & c) -> auto& { return c.duration_s; }),
+      opt<std::size_t>(
+          "queue-capacity", "Epochs per shard queue before the DDS reader waits",
+          [](ServerConfig & c) -> auto& { return c.queue_capacity; }),
+      opt<double>(
+          "time-window", "Seconds an epoch may be ahead of the server clock (and of its vehicle's last)",
+          [](ServerConfig & c) -> auto& { return c.time_window_s; }),
+      opt<std::string>(
+          "allow-list", "File of admitted vehicle ids (one per line, # comments); reloaded on SIGHUP",
+          [](ServerConfig & c) -> auto& { return c.allow_list; }),
+      opt<double>(
+          "idle-timeout", "Evict vehicles silent this many seconds (0 = never)",
+          [](ServerConfig & c) -> auto& { return c.idle_timeout_s; }),
+      opt<std::size_t>(
+          "max-vehicles", "Vehicles tracked at most; new ones beyond are refused",
+          [](ServerConfig & c) -> auto& { return c.max_vehicles; }),
+      opt<std::string>(
+          "sender-positions",
+          "Satellite positions sent with epochs: verify (against broadcast ephemerides; "
+          "unverifiable caps the fix at unchecked) | trust",
+          [](ServerConfig & c) -> auto& { return c.sender_positions; }),
+      opt<double>(
+          "commit-delay", "Seconds within which a fix is committed (<= 1)",
+          [](ServerConfig & c) -> auto& { return c.commit_delay_s; }),
+      opt<std::string>(
+          "interfaces", "DDS network interfaces: addresses, comma-separated, or all (docs/security.md)",
+          [](ServerConfig & c) -> auto& { return c.interfaces; }),
+      opt<std::string>(
+          "security", "DDS Security: folder of deploy/security/make-certs.sh (CA, governance, certificates)",
+          [](ServerConfig & c) -> auto& { return c.security_dir; }),
+      opt<std::string>(
+          "identity", "With --security: the certificate to use",
+          [](ServerConfig & c) -> auto& { return c.identity; }),
+  };
+  t.insert(t.end(), rest.begin(), rest.end());
+  return t;
+}
+
+}  // namespace
+
+std::vector<service::Option<ServerConfig>> config_options() { return make_options(); }
 
 void load_json_config(const std::string& path, ServerConfig& cfg) {
   std::ifstream in(path);
@@ -16,47 +101,11 @@ void load_json_config(const std::string& path, ServerConfig& cfg) {
   try {
     in >> j;
     if (!j.is_object()) throw std::runtime_error("top level must be an object");
+    const std::vector<Opt> table = config_options();
     for (const auto& [key, value] : j.items()) {
-      if (key == "domain") {
-        cfg.domain = value.get<int>();
-      } else if (key == "db") {
-        cfg.db = value.get<std::string>();
-      } else if (key == "workers") {
-        cfg.workers = value.get<int>();
-      } else if (key == "metrics-port" || key == "metrics_port") {
-        cfg.metrics_port = value.get<int>();
-      } else if (key == "nav") {
-        cfg.nav =
-            value.is_array() ? value.get<std::vector<std::string>>() : split_commas(value.get<std::string>());
-      } else if (key == "mode") {
-        cfg.mode = value.get<std::string>();
-      } else if (key == "profile") {
-        cfg.profile = value.get<std::string>();
-      } else if (key == "duration") {
-        cfg.duration_s = value.get<double>();
-      } else if (key == "queue-capacity" || key == "queue_capacity") {
-        cfg.queue_capacity = value.get<std::size_t>();
-      } else if (key == "time-window" || key == "time_window") {
-        cfg.time_window_s = value.get<double>();
-      } else if (key == "allow-list" || key == "allow_list") {
-        cfg.allow_list = value.get<std::string>();
-      } else if (key == "idle-timeout" || key == "idle_timeout") {
-        cfg.idle_timeout_s = value.get<double>();
-      } else if (key == "max-vehicles" || key == "max_vehicles") {
-        cfg.max_vehicles = value.get<std::size_t>();
-      } else if (key == "sender-positions" || key == "sender_positions") {
-        cfg.sender_positions = value.get<std::string>();
-      } else if (key == "commit-delay" || key == "commit_delay") {
-        cfg.commit_delay_s = value.get<double>();
-      } else if (key == "interfaces") {
-        cfg.interfaces = value.get<std::string>();
-      } else if (key == "security") {
-        cfg.security_dir = value.get<std::string>();
-      } else if (key == "identity") {
-        cfg.identity = value.get<std::string>();
-      } else {
-        throw std::runtime_error("unknown key \"" + key + "\"");
-      }
+      const Opt* o = service::find_option(table, key);
+      if (!o) throw std::runtime_error("unknown key \"" + key + "\"");
+      o->read_json(value, cfg);
     }
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error("config " + path + ": " + e.what());
@@ -74,7 +123,7 @@ void validate(const ServerConfig& cfg) {
   if (cfg.queue_capacity < 1) throw std::invalid_argument("queue-capacity must be >= 1");
   if (!(cfg.time_window_s > 0)) throw std::invalid_argument("time-window must be > 0");
   if (!(cfg.idle_timeout_s >= 0)) throw std::invalid_argument("idle-timeout must be >= 0");
-  (void)gnss::solve_mode_from_string(cfg.mode);  // throws for an unknown mode
+  (void)service::to_pipeline_options(cfg.positioning);  // throws for an unknown mode, a bad weight, ...
   if (cfg.db.empty()) throw std::invalid_argument("db must not be empty");
   if (cfg.max_vehicles < 1 || cfg.max_vehicles > 5000000)
     throw std::invalid_argument("max-vehicles must be in [1, 5000000]");

@@ -1,0 +1,51 @@
+#include "common/positioning_settings.hpp"
+
+#include <stdexcept>
+
+namespace urbantoll::service {
+
+/// Maps the flags onto the pipeline's options; their ranges are checked by the library
+/// (PipelineOptions::validate), so `solve` and `serve` refuse the same values with the same message.
+gnss::PipelineOptions to_pipeline_options(const PositioningSettings& a) {
+  gnss::PipelineOptions o;
+  o.mode = gnss::solve_mode_from_string(a.mode);
+  o.build.system_mask = gnss::system_mask_from_string(a.systems);
+  o.wls.elevation_mask_rad = a.elmask_deg * gnss::kDegToRad;
+  if (a.iono == "klobuchar")
+    o.wls.iono = gnss::IonoModel::Klobuchar;
+  else if (a.iono == "none")
+    o.wls.iono = gnss::IonoModel::None;
+  else
+    throw std::invalid_argument("--iono must be klobuchar or none");
+  if (a.tropo == "niell") {
+    o.wls.tropo_mapping = gnss::TropoMapping::Niell;
+  } else if (a.tropo == "saastamoinen") {  // RTKLIB's single-mode model: 1/cos(z) mapping
+    o.wls.tropo_mapping = gnss::TropoMapping::Cosecant;
+  } else if (a.tropo == "none") {
+    o.wls.troposphere = false;
+  } else {
+    throw std::invalid_argument("--tropo must be niell, saastamoinen or none");
+  }
+  if (a.weight == "elevation")
+    o.wls.weighting = gnss::WeightModel::Elevation;
+  else if (a.weight == "cn0")
+    o.wls.weighting = gnss::WeightModel::Cn0;
+  else if (a.weight == "rtklib")
+    o.wls.weighting = gnss::WeightModel::Rtklib;
+  else if (a.weight == "uniform")
+    o.wls.weighting = gnss::WeightModel::Uniform;
+  else
+    throw std::invalid_argument("--weight must be cn0, elevation, rtklib or uniform");
+  o.p_false_alarm = a.pfa;
+  o.p_missed_detection = a.pmd;
+  o.fde.max_exclusions = a.max_exclusions;
+  o.wls.sigma_cn0_m = a.sigma_cn0_m;
+  o.wls.cn0_ref_dbhz = a.cn0_ref_dbhz;
+  o.wls.cn0_decade_db = a.cn0_decade_db;
+  o.consensus.inlier_sigma = a.inlier_sigma;
+  o.consensus.trials = a.trials;
+  if (const std::string why = o.validate(); !why.empty()) throw std::invalid_argument(why);
+  return o;
+}
+
+}  // namespace urbantoll::service

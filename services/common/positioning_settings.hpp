@@ -1,0 +1,66 @@
+// The positioning options a user sets, by name, the same for `solve` and `serve` (flags, and the
+// server's JSON file): one table, mapped onto gnss::PipelineOptions, whose validate() checks them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/option_table.hpp"
+#include "gnss/solver/positioning_pipeline.hpp"
+
+namespace urbantoll::service {
+
+struct PositioningSettings {
+  std::string mode = gnss::to_string(gnss::PipelineOptions{}.mode);
+  std::string systems = "GRECJ";
+  double elmask_deg = gnss::WlsOptions{}.elevation_mask_rad * gnss::kRadToDeg;
+  std::string iono = "klobuchar";
+  std::string tropo = "niell";
+  std::string weight = "cn0";
+  double pfa = gnss::PipelineOptions{}.p_false_alarm;
+  double pmd = gnss::PipelineOptions{}.p_missed_detection;
+  int max_exclusions = gnss::WlsFdeOptions{}.max_exclusions;
+  double sigma_cn0_m = gnss::WlsOptions{}.sigma_cn0_m;
+  double cn0_ref_dbhz = gnss::WlsOptions{}.cn0_ref_dbhz;
+  double cn0_decade_db = gnss::WlsOptions{}.cn0_decade_db;
+  double inlier_sigma = gnss::ConsensusOptions{}.inlier_sigma;
+  int trials = gnss::ConsensusOptions{}.trials;
+};
+
+/// Maps the settings onto the pipeline's options; throws std::invalid_argument for a name that is
+/// not one (mode, systems, iono, tropo, weight) or, through PipelineOptions::validate, a value out
+/// of range, so `solve` and `serve` refuse the same values with the same message.
+gnss::PipelineOptions to_pipeline_options(const PositioningSettings& s);
+
+/// The settings' options for a config that holds them at `access(config)`.
+template <class Config, class Access>
+std::vector<Option<Config>> positioning_options(Access access) {
+  using S = PositioningSettings;
+  auto field = [access](auto member) {
+    return [ access, member ](Config & c) -> auto& { return access(c).*member; };
+  };
+  return {
+      option<Config, std::string>("mode", "spp | raim | robust | track", field(&S::mode)),
+      option<Config, std::string>("systems", "Constellations to use: letters of GRECJ", field(&S::systems)),
+      option<Config, double>("elmask", "Elevation mask [deg]", field(&S::elmask_deg)),
+      option<Config, std::string>("iono", "Ionosphere: klobuchar | none", field(&S::iono)),
+      option<Config, std::string>(
+          "tropo",
+          "Troposphere: niell (Saastamoinen + Niell mapping) | saastamoinen (1/cos z, as RTKLIB) | none",
+          field(&S::tropo)),
+      option<Config, std::string>("weight", "Weighting: cn0 | elevation | rtklib | uniform",
+                                  field(&S::weight)),
+      option<Config, double>("pfa", "RAIM false-alarm probability", field(&S::pfa)),
+      option<Config, double>("pmd", "RAIM missed-detection probability", field(&S::pmd)),
+      option<Config, int>("max-exclusions", "RAIM exclusions per epoch at most", field(&S::max_exclusions)),
+      option<Config, double>("sigma-cn0", "C/N0 weighting: sigma [m] at --cn0-ref", field(&S::sigma_cn0_m)),
+      option<Config, double>("cn0-ref", "C/N0 weighting: reference C/N0 [dBHz]", field(&S::cn0_ref_dbhz)),
+      option<Config, double>("cn0-decade", "C/N0 weighting: dB below the reference per tenfold sigma",
+                             field(&S::cn0_decade_db)),
+      option<Config, double>("inlier-sigma", "Robust mode: consistency bound in sigmas",
+                             field(&S::inlier_sigma)),
+      option<Config, int>("trials", "Robust mode: satellite subsets tried per epoch", field(&S::trials)),
+  };
+}
+
+}  // namespace urbantoll::service
