@@ -3,12 +3,35 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace urbantoll::service {
+
+/// A JSON value as a T, refusing what T cannot hold exactly: a fraction or a number out of range
+/// for an integer field (nlohmann's get<T>() would cast: -1 became 2^64-1 queued epochs).
+template <class T>
+T json_value(const nlohmann::json& j) {
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    if (!j.is_number_integer()) throw std::runtime_error("must be a whole number, not " + j.dump());
+    bool in_range = false;
+    if (j.is_number_unsigned()) {
+      in_range = j.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max());
+    } else if constexpr (std::is_signed_v<T>) {
+      const auto v = j.get<std::int64_t>();
+      in_range = v >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) &&
+                 v <= static_cast<std::int64_t>(std::numeric_limits<T>::max());
+    }
+    if (!in_range) throw std::runtime_error(j.dump() + " is out of range");
+  }
+  return j.get<T>();
+}
 
 template <class Config>
 struct Option {
@@ -28,7 +51,13 @@ Option<Config> option(std::string key, std::string help, Access access) {
   o.add_flag = [key = o.key, help = o.help, access](CLI::App& app, Config& c) {
     return app.add_option("--" + key, access(c), help)->capture_default_str();
   };
-  o.read_json = [access](const nlohmann::json& j, Config& c) { access(c) = j.get<T>(); };
+  o.read_json = [key = o.key, access](const nlohmann::json& j, Config& c) {
+    try {
+      access(c) = json_value<T>(j);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("\"" + key + "\" " + e.what());
+    }
+  };
   o.copy = [access](const Config& from, Config& to) { access(to) = access(const_cast<Config&>(from)); };
   return o;
 }

@@ -70,11 +70,15 @@ EpochRejection EpochProcessor::check_time() const {
 EpochRejection EpochProcessor::check_writer(const EpochItem& item, const std::string& id,
                                             VehicleState* v) const {
   // A writer naming partitions speaks only for the vehicles it names (with DDS Security the
-  // permissions bound its partitions to its certificate); without partitions (unsecured mode),
-  // for a vehicle no other live writer speaks for.
+  // permissions bind its partitions to its certificate); a writer without partitions only
+  // unsecured.
   const WriterDirectory::Partitions p = ctx_.writers->names(item.writer, id);
   if (p == WriterDirectory::Partitions::NotNamed) return EpochRejection::WriterMismatch;
   if (ctx_.secure && p != WriterDirectory::Partitions::Named) return EpochRejection::WriterMismatch;
+  // Unsecured, anyone may name any partition: a vehicle is bound to the live writer that spoke
+  // for it first. Secured, partitions are granted by signed permissions: every writer naming the
+  // vehicle may (a restarted gateway before its old writer left discovery, a fail-over unit).
+  if (ctx_.secure) return EpochRejection::None;
   if (v && v->writer != item.writer && v->writer != WriterKey{} && ctx_.writers->alive(v->writer))
     return EpochRejection::WriterMismatch;
   return EpochRejection::None;

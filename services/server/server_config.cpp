@@ -99,7 +99,7 @@ void load_json_config(const std::string& path, ServerConfig& cfg) {
   if (!in) throw std::runtime_error("cannot read config " + path);
   nlohmann::json j;
   try {
-    in >> j;
+    j = nlohmann::json::parse(in);  // the whole file: text after the object is an error
     if (!j.is_object()) throw std::runtime_error("top level must be an object");
     const std::vector<Opt> table = config_options();
     for (const auto& [key, value] : j.items()) {

@@ -29,7 +29,7 @@ struct RayTracer::Impl {
   raytrace::OrientationClasses classes;
   raytrace::FacadeGrid grid;
   raytrace::FacadeGraph graph;  // built for the facade beams only
-  ReflectionSearch search = ReflectionSearch::orientations;
+  ReflectionSearch search = ReflectionSearch::Orientations;
 
   SceneView view() const {
     return SceneView{grid,
@@ -37,7 +37,7 @@ struct RayTracer::Impl {
                      classes,
                      options.max_reflection_distance_m,
                      std::clamp(options.max_bounces, 0, 3),
-                     search == ReflectionSearch::facade_beams ? &graph : nullptr};
+                     search == ReflectionSearch::FacadeBeams ? &graph : nullptr};
   }
 
   // LOS only, or LOS and the orientation tree's reflections when cand is given.
@@ -68,7 +68,7 @@ struct RayTracer::Impl {
 
   void trace_all(const Eigen::Vector3d& rx_enu_m, std::span<const Eigen::Vector3d> to_sat,
                  std::span<TraceResult> out) const {
-    if (search == ReflectionSearch::facade_beams) {
+    if (search == ReflectionSearch::FacadeBeams) {
       for (std::size_t i = 0; i < to_sat.size(); ++i) out[i] = trace_one(nullptr, rx_enu_m, to_sat[i]);
       raytrace::trace_reflections_beams(view(), rx_enu_m, to_sat, out);
       return;
@@ -91,11 +91,11 @@ RayTracer::RayTracer(const std::vector<map::Building>& buildings, RayTracerOptio
   impl_->classes = raytrace::classify_orientations(impl_->facades, options.orientation_tolerance_rad);
   impl_->grid = raytrace::build_facade_grid(impl_->facades, buildings, options.grid_cell_m);
   impl_->search = options.search;
-  if (impl_->search == ReflectionSearch::automatic)
+  if (impl_->search == ReflectionSearch::Automatic)
     impl_->search = impl_->classes.normal.size() <= kMaxClassesForOrientationTree
-                        ? ReflectionSearch::orientations
-                        : ReflectionSearch::facade_beams;
-  if (impl_->search == ReflectionSearch::facade_beams && options.max_bounces >= 2)
+                        ? ReflectionSearch::Orientations
+                        : ReflectionSearch::FacadeBeams;
+  if (impl_->search == ReflectionSearch::FacadeBeams && options.max_bounces >= 2)
     impl_->graph = raytrace::build_facade_graph(impl_->facades, 2.0 * options.max_reflection_distance_m);
 }
 

@@ -30,9 +30,9 @@ struct TraceResult {
 
 /// How reflections are searched (both report only exact, validated paths; docs/sim-raytrace.md).
 enum class ReflectionSearch {
-  automatic,     // orientations when the scene has few orientation classes, else facade_beams
-  orientations,  // tree over wall orientations: fast on grid cities, ~K^bounces on irregular ones
-  facade_beams,  // beams from the receiver's images through clipped facades, per epoch
+  Automatic,     // orientations when the scene has few orientation classes, else facade_beams
+  Orientations,  // tree over wall orientations: fast on grid cities, ~K^bounces on irregular ones
+  FacadeBeams,   // beams from the receiver's images through clipped facades, per epoch
 };
 
 struct RayTracerOptions {
@@ -45,7 +45,7 @@ struct RayTracerOptions {
   // Paths are always exact (checked by the image method); merged orientations may miss some
   // (see docs/sim-raytrace.md). 0 (or ~1e-9) makes the search complete.
   double orientation_tolerance_rad = 0.035;  // 2 degrees
-  ReflectionSearch search = ReflectionSearch::automatic;
+  ReflectionSearch search = ReflectionSearch::Automatic;
 };
 
 /// Geometry of one facade (a footprint edge extruded from up = 0 to height_m); facades are

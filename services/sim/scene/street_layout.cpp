@@ -210,7 +210,7 @@ map::Building rectangle_building(std::int64_t id, double x0_m, double y0_m, doub
   map::Building b;
   b.id = id;
   b.height_m = height_m;
-  b.height_source = map::HeightSource::scene;
+  b.height_source = map::HeightSource::Scene;
   b.footprint_en_m = {
       layout_to_en(x0_m, y0_m, x_axis_azimuth_rad), layout_to_en(x1_m, y0_m, x_axis_azimuth_rad),
       layout_to_en(x1_m, y1_m, x_axis_azimuth_rad), layout_to_en(x0_m, y1_m, x_axis_azimuth_rad)};

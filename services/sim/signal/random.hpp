@@ -33,11 +33,11 @@ class Random {
 
 /// Kinds of random streams (one independent stream per kind and vehicle / satellite).
 enum class StreamKind : std::uint64_t {
-  atmosphere = 1,
-  traffic = 2,
-  clock = 3,
-  noise = 4,
-  carrier = 5,
+  Atmosphere = 1,
+  Traffic = 2,
+  Clock = 3,
+  Noise = 4,
+  Carrier = 5,
 };
 
 }  // namespace urbantoll::sim

@@ -16,11 +16,11 @@ namespace urbantoll::sim {
 
 const char* signal_class_name(SignalClass c) {
   switch (c) {
-    case SignalClass::los:
+    case SignalClass::Los:
       return "LOS";
-    case SignalClass::multipath:
+    case SignalClass::Multipath:
       return "MULTIPATH";
-    case SignalClass::nlos:
+    case SignalClass::Nlos:
       return "NLOS";
   }
   return "?";
@@ -43,7 +43,7 @@ gnss::GpsTime round_100ns(const gnss::GpsTime& t) {
 /// Tracking state of one satellite channel of one receiver.
 struct Channel {
   bool tracked = false;
-  SignalClass cls = SignalClass::los;
+  SignalClass cls = SignalClass::Los;
   std::int32_t path_facade = -1;  // first facade of the tracked reflected path (NLOS)
   int path_reflections = 0;
   double extra_m = 0.0;
@@ -91,7 +91,7 @@ struct Simulator::Impl {
         options(std::move(o)),
         cache(n, options.system_mask, m.origin),
         atmosphere_rng(
-            Random::derive_seed(options.seed, static_cast<std::uint64_t>(StreamKind::atmosphere), 0)),
+            Random::derive_seed(options.seed, static_cast<std::uint64_t>(StreamKind::Atmosphere), 0)),
         iono(n.gps_klobuchar, options.ionosphere, atmosphere_rng),
         tropo(m.origin, options.troposphere, atmosphere_rng) {
     if (!(options.rate_hz >= 1.0 && options.rate_hz <= 10.0))
@@ -113,14 +113,14 @@ struct Simulator::Impl {
     for (int v = 0; v < options.vehicles; ++v) {
       const auto iv = static_cast<std::uint64_t>(v);
       Random traffic_rng(
-          Random::derive_seed(options.seed, static_cast<std::uint64_t>(StreamKind::traffic), iv));
+          Random::derive_seed(options.seed, static_cast<std::uint64_t>(StreamKind::Traffic), iv));
       std::vector<DirectedSegment> route =
           given.empty() ? random_route(m, route_length_m, traffic_rng) : given;
-      Random clock_rng(Random::derive_seed(options.seed, static_cast<std::uint64_t>(StreamKind::clock), iv));
+      Random clock_rng(Random::derive_seed(options.seed, static_cast<std::uint64_t>(StreamKind::Clock), iv));
       ReceiverClock clock(options.clock, clock_rng);
       vehicles.push_back(Vehicle{
           VehicleMotion(m, std::move(route), options.traffic, traffic_rng.bits()), clock, clock_rng,
-          Random(Random::derive_seed(options.seed, static_cast<std::uint64_t>(StreamKind::noise), iv)),
+          Random(Random::derive_seed(options.seed, static_cast<std::uint64_t>(StreamKind::Noise), iv)),
           std::vector<Channel>(gnss::kMaxSatIndex)});
       ids.push_back(vehicle_id(static_cast<std::size_t>(v)));
     }
@@ -218,7 +218,7 @@ void Simulator::Impl::simulate_vehicle(std::size_t vi, const gnss::GpsTime& t, V
 
     SatLabel lab;
     lab.sat = cs.sat;
-    lab.cls = !tr.los ? SignalClass::nlos : (tr.n_paths > 0 ? SignalClass::multipath : SignalClass::los);
+    lab.cls = !tr.los ? SignalClass::Nlos : (tr.n_paths > 0 ? SignalClass::Multipath : SignalClass::Los);
     lab.reflections = tr.los ? 0 : ref_bounces;
     lab.extra_m = tr.n_paths > 0 ? tr.paths[0].extra_m : 0.0;
     lab.azimuth_rad = az < 0 ? az + 2.0 * gnss::kPi : az;
@@ -235,8 +235,8 @@ void Simulator::Impl::simulate_vehicle(std::size_t vi, const gnss::GpsTime& t, V
     // DLL noise: AR(1) with the loop's correlation time 1 / (4 B_L), scaled by this epoch's sigma.
     const double phi = std::exp(-dt_s * 4.0 * options.dll.loop_bandwidth_hz);
     // The tracked path: the direct one (LOS and MULTIPATH alike), or one reflected path (NLOS).
-    const bool direct_now = lab.cls != SignalClass::nlos;
-    const bool direct_before = ch.cls != SignalClass::nlos;
+    const bool direct_now = lab.cls != SignalClass::Nlos;
+    const bool direct_before = ch.cls != SignalClass::Nlos;
     const bool same_path =
         was_tracked && direct_now == direct_before &&
         (direct_now || (ch.path_facade == tr.paths[0].facade[0] && ch.path_reflections == ref_bounces));
@@ -257,7 +257,7 @@ void Simulator::Impl::simulate_vehicle(std::size_t vi, const gnss::GpsTime& t, V
     // Doppler: range rate of the tracked path (the reflected path's extra length changes too:
     // differenced from the previous epoch while the same path is tracked) plus the clock drifts.
     double extra_rate = 0.0;
-    if (lab.cls == SignalClass::nlos && same_path) extra_rate = (ref_extra_m - ch.extra_m) / dt_s;
+    if (lab.cls == SignalClass::Nlos && same_path) extra_rate = (ref_extra_m - ch.extra_m) / dt_s;
     const double pr_rate = g.range_rate_mps + extra_rate + kC * (drift_sps - g.clock_drift_sps);
     double doppler_noise_hz = 0.0;
     if (options.noise)

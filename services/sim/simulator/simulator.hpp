@@ -45,7 +45,7 @@ struct SimulatorOptions {
   TrafficOptions traffic;
 };
 
-enum class SignalClass : std::uint8_t { los, multipath, nlos };
+enum class SignalClass : std::uint8_t { Los, Multipath, Nlos };
 const char* signal_class_name(SignalClass c);  // "LOS", "MULTIPATH", "NLOS"
 
 /// Truth of one tracked satellite of one vehicle epoch, and the terms of its pseudorange:
@@ -53,7 +53,7 @@ const char* signal_class_name(SignalClass c);  // "LOS", "MULTIPATH", "NLOS"
 ///       + multipath + noise
 struct SatLabel {
   gnss::SatId sat;
-  SignalClass cls = SignalClass::los;
+  SignalClass cls = SignalClass::Los;
   int reflections = 0;   // of the path tracked (0 for LOS/MULTIPATH)
   double extra_m = 0.0;  // NLOS: extra length of the tracked path; MULTIPATH: of the shortest reflection
   double azimuth_rad = 0.0, elevation_rad = 0.0;
