@@ -64,7 +64,7 @@ void run(benchmark::State& state, const std::vector<map::Building>& buildings) {
     vehicle_epochs += out.size();
     for (const auto& e : out) {
       obs += e.labels.size();
-      for (const auto& l : e.labels) nlos += l.cls == sim::SignalClass::nlos;
+      for (const auto& l : e.labels) nlos += l.cls == sim::SignalClass::Nlos;
     }
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(vehicle_epochs));

@@ -48,20 +48,20 @@ TEST(MapGeoJson, ReadsPolygonsMultiPolygonsAndHeights) {
   ASSERT_EQ(b.size(), 6u);
   EXPECT_EQ(b[0].id, 7);
   EXPECT_DOUBLE_EQ(b[0].height_m, 12.5);
-  EXPECT_EQ(b[0].height_source, HeightSource::tag_height);
+  EXPECT_EQ(b[0].height_source, HeightSource::TagHeight);
   EXPECT_NEAR(b[0].footprint_en_m[0].norm(), 0.0, 1e-6);  // first vertex is the origin
   EXPECT_EQ(b[0].footprint_en_m.size(), 4u);              // not closed
   EXPECT_NEAR(urbantoll::map::signed_area_m2(b[0].footprint_en_m), 14.9 * 22.24, 3.0);
   EXPECT_EQ(b[1].id, 8);
   EXPECT_DOUBLE_EQ(b[1].height_m, 12.0);
-  EXPECT_EQ(b[1].height_source, HeightSource::building_levels);
+  EXPECT_EQ(b[1].height_source, HeightSource::BuildingLevels);
   EXPECT_GT(urbantoll::map::signed_area_m2(b[1].footprint_en_m), 0.0);  // given clockwise, now CCW
   EXPECT_EQ(b[2].id, 3);                                                // no id: 1-based feature index
   EXPECT_EQ(b[3].id, 3);
   EXPECT_DOUBLE_EQ(b[2].height_m, 21.0);
   EXPECT_DOUBLE_EQ(b[4].height_m, 9.0);
   EXPECT_DOUBLE_EQ(b[5].height_m, 10.0);
-  EXPECT_EQ(b[5].height_source, HeightSource::city_default);
+  EXPECT_EQ(b[5].height_source, HeightSource::CityDefault);
 }
 
 TEST(MapGeoJson, RoundTripOfImportedBuildingsWithin1mm) {

@@ -141,7 +141,7 @@ TEST(MapOsmImport, LondonFiguresMatchIndependentCount) {
   EXPECT_EQ(r.height_from_levels, 20);
   EXPECT_EQ(r.height_from_default, 105);
   for (const auto& b : map.buildings) {
-    if (b.height_source == HeightSource::city_default) {
+    if (b.height_source == HeightSource::CityDefault) {
       EXPECT_DOUBLE_EQ(b.height_m, 10.0);
     }
   }
@@ -263,16 +263,16 @@ TEST(MapOsmImport, TagsOnewayWidthHeightsAndSkips) {
   for (const auto& x : map.buildings) b[x.id].push_back(&x);
   ASSERT_EQ(b[200].size(), 1u);
   EXPECT_DOUBLE_EQ(b[200][0]->height_m, 12.0);
-  EXPECT_EQ(b[200][0]->height_source, HeightSource::tag_height);
+  EXPECT_EQ(b[200][0]->height_source, HeightSource::TagHeight);
   ASSERT_EQ(b[201].size(), 1u);
   EXPECT_DOUBLE_EQ(b[201][0]->height_m, 9.0);
-  EXPECT_EQ(b[201][0]->height_source, HeightSource::building_levels);
+  EXPECT_EQ(b[201][0]->height_source, HeightSource::BuildingLevels);
   EXPECT_GT(signed_area_m2(b[201][0]->footprint_en_m), 0.0);  // re-oriented
   // 0.0002 deg lon x 0.0002 deg lat at 48 N: 14.9 m x 22.2 m
   EXPECT_NEAR(signed_area_m2(b[200][0]->footprint_en_m), 14.88 * 22.24, 3.0);
   // The bow tie becomes two triangles, each a quarter of the square.
   ASSERT_EQ(b[202].size(), 2u);
-  EXPECT_EQ(b[202][0]->height_source, HeightSource::city_default);
+  EXPECT_EQ(b[202][0]->height_source, HeightSource::CityDefault);
   EXPECT_NEAR(signed_area_m2(b[202][0]->footprint_en_m), 14.88 * 22.24 / 4, 2.0);
   EXPECT_EQ(b.count(206), 0u);
   check_structure(map);
@@ -328,20 +328,20 @@ TEST(MapFootprint, CleanerOrientsRepairsAndDrops) {
   const urbantoll::map::FootprintCleaner cleaner(1.0);
   const std::vector<Eigen::Vector2d> cw{{0, 0}, {0, 10}, {10, 10}, {10, 0}, {0, 0}};
   auto c = cleaner.clean(cw);
-  EXPECT_EQ(c.status, urbantoll::map::FootprintStatus::ok);
+  EXPECT_EQ(c.status, urbantoll::map::FootprintStatus::Ok);
   ASSERT_EQ(c.polygons.size(), 1u);
   EXPECT_EQ(c.polygons[0].size(), 4u);
   EXPECT_DOUBLE_EQ(signed_area_m2(c.polygons[0]), 100.0);
   const std::vector<Eigen::Vector2d> bowtie{{0, 0}, {10, 10}, {10, 0}, {0, 10}};
   c = cleaner.clean(bowtie);
-  EXPECT_EQ(c.status, urbantoll::map::FootprintStatus::repaired);
+  EXPECT_EQ(c.status, urbantoll::map::FootprintStatus::Repaired);
   EXPECT_FALSE(c.reason.empty());
   ASSERT_EQ(c.polygons.size(), 2u);
   for (const auto& p : c.polygons) EXPECT_NEAR(signed_area_m2(p), 25.0, 1e-9);
   const std::vector<Eigen::Vector2d> tiny{{0, 0}, {0.5, 0}, {0.5, 0.5}};
-  EXPECT_EQ(cleaner.clean(tiny).status, urbantoll::map::FootprintStatus::degenerate);
+  EXPECT_EQ(cleaner.clean(tiny).status, urbantoll::map::FootprintStatus::Degenerate);
   const std::vector<Eigen::Vector2d> line{{0, 0}, {5, 0}, {10, 0}};
-  EXPECT_EQ(cleaner.clean(line).status, urbantoll::map::FootprintStatus::degenerate);
+  EXPECT_EQ(cleaner.clean(line).status, urbantoll::map::FootprintStatus::Degenerate);
 }
 
 }  // namespace

@@ -155,10 +155,10 @@ TEST(RayTracerLondon, AutomaticSearchAndConcurrentBeamsAgreeWithSerial) {
   const map::CityMap city =
       map::load_osm(std::string(URBANTOLL_TEST_DATA) + "/osm-london-st-georges/st_georges_cycletrack.osm");
   const RayTracer tracer(city.buildings);
-  EXPECT_EQ(tracer.search(), ReflectionSearch::facade_beams);  // OSM: many orientation classes
+  EXPECT_EQ(tracer.search(), ReflectionSearch::FacadeBeams);  // OSM: many orientation classes
   const RayTracer grid(
       {raytrace_test::box_building(0, 0, 30, 30, 20), raytrace_test::box_building(45, 0, 80, 30, 25)});
-  EXPECT_EQ(grid.search(), ReflectionSearch::orientations);
+  EXPECT_EQ(grid.search(), ReflectionSearch::Orientations);
   std::mt19937 rng(99);
   std::uniform_real_distribution<double> unit(0.0, 1.0), az(0.0, 2.0 * std::numbers::pi), el(5.0, 80.0);
   std::uniform_int_distribution<std::size_t> pick(0, city.segments.size() - 1);

@@ -165,7 +165,7 @@ RandomStats run_random(const RayTracerOptions& options, bool complete) {
 TEST(RayTracerRandom, ExactOrientationsReportEveryValidPathAndNothingElse) {
   RayTracerOptions options;
   options.orientation_tolerance_rad = 1e-9;
-  options.search = ReflectionSearch::orientations;
+  options.search = ReflectionSearch::Orientations;
   const RandomStats st = run_random(options, true);
   std::printf(
       "random exact: %d cases (%d ambiguous, skipped), %d paths checked (1/2/3 reflections: %d/%d/%d)\n",
@@ -178,7 +178,7 @@ TEST(RayTracerRandom, ExactOrientationsReportEveryValidPathAndNothingElse) {
 
 TEST(RayTracerRandom, FacadeBeamsReportEveryValidPathAndNothingElse) {
   RayTracerOptions options;
-  options.search = ReflectionSearch::facade_beams;
+  options.search = ReflectionSearch::FacadeBeams;
   const RandomStats st = run_random(options, true);
   std::printf(
       "random beams: %d cases (%d ambiguous, skipped), %d paths checked (1/2/3 reflections: %d/%d/%d)\n",
@@ -192,7 +192,7 @@ TEST(RayTracerRandom, FacadeBeamsReportEveryValidPathAndNothingElse) {
 TEST(RayTracerRandom, MergedOrientationsReportOnlyValidPaths) {
   RayTracerOptions options;
   options.orientation_tolerance_rad = 10.0 * kDeg;  // much coarser than the default
-  options.search = ReflectionSearch::orientations;
+  options.search = ReflectionSearch::Orientations;
   const RandomStats st = run_random(options, false);
   std::printf("random merged 10 deg: %d cases, %d of %d valid paths reported\n", st.cases, st.reported,
               st.valid);

@@ -17,7 +17,7 @@ inline map::Building box_building(double e0, double n0, double e1, double n1, do
   b.id = id;
   b.footprint_en_m = {{e0, n0}, {e1, n0}, {e1, n1}, {e0, n1}};
   b.height_m = height_m;
-  b.height_source = map::HeightSource::scene;
+  b.height_source = map::HeightSource::Scene;
   return b;
 }
 
@@ -30,7 +30,7 @@ inline map::Building rotated_box(const Eigen::Vector2d& centre, double half_w, d
   b.footprint_en_m = {centre - half_w * ex - half_d * ey, centre + half_w * ex - half_d * ey,
                       centre + half_w * ex + half_d * ey, centre - half_w * ex + half_d * ey};
   b.height_m = height_m;
-  b.height_source = map::HeightSource::scene;
+  b.height_source = map::HeightSource::Scene;
   return b;
 }
 

@@ -115,7 +115,7 @@ TEST(SceneCanyon, FacadesAtHalfWidthHeightsAndGaps) {
   std::vector<std::pair<double, double>> north, south;  // east extent of each building per side
   for (const auto& b : m.buildings) {
     EXPECT_EQ(b.height_m, 30.0);
-    EXPECT_EQ(b.height_source, urbantoll::map::HeightSource::scene);
+    EXPECT_EQ(b.height_source, urbantoll::map::HeightSource::Scene);
     ASSERT_EQ(b.footprint_en_m.size(), 4u);
     EXPECT_GT(signed_area(b.footprint_en_m), 0.0);  // counter-clockwise
     double min_abs_n = 1e9, min_e = 1e9, max_e = -1e9;

@@ -43,7 +43,7 @@ inline map::CityMap loop_with_wall(double side_m = 400.0) {
   b.id = 1;
   b.footprint_en_m = {{20, 10}, {side_m - 20, 10}, {side_m - 20, 20}, {20, 20}};
   b.height_m = 40.0;
-  b.height_source = map::HeightSource::scene;
+  b.height_source = map::HeightSource::Scene;
   m.buildings.push_back(b);
   b.id = 2;
   b.footprint_en_m = {{20, -20}, {side_m - 20, -20}, {side_m - 20, -10}, {20, -10}};

@@ -90,7 +90,7 @@ TEST(SimPhysics, OpenSkyAllLosAndRangesDecompose) {
       for (std::size_t i = 0; i < e.obs.sats.size(); ++i) {
         const auto& o = e.obs.sats[i];
         const SatLabel& l = e.labels[i];
-        EXPECT_EQ(l.cls, SignalClass::los);
+        EXPECT_EQ(l.cls, SignalClass::Los);
         EXPECT_EQ(o.sat, l.sat);
         const Direct d = direct_range(brdc(), o.sat, e.truth.reception_time, e.truth.position_m);
         EXPECT_NEAR(l.geometric_range_m, d.range_m, 1e-4) << o.sat.to_string();
@@ -208,7 +208,7 @@ TEST(SimPhysics, LabelsAgreeWithTheRayTracer) {
         const TraceResult tr = tracer.trace(e.truth.enu_m, u);
         ++counts[static_cast<int>(l.cls)];
         if (tr.los) {
-          EXPECT_EQ(l.cls, tr.n_paths > 0 ? SignalClass::multipath : SignalClass::los);
+          EXPECT_EQ(l.cls, tr.n_paths > 0 ? SignalClass::Multipath : SignalClass::Los);
           // The DLL error is bounded by d/2 plus the longest delay within the correlators' reach.
           const double chip_m = 293.052;
           double reach_m = 0;
@@ -222,7 +222,7 @@ TEST(SimPhysics, LabelsAgreeWithTheRayTracer) {
           if (l.multipath_m != 0.0) ++with_mp_error;
         } else {
           ASSERT_GT(tr.n_paths, 0) << "a blocked satellite was tracked";
-          EXPECT_EQ(l.cls, SignalClass::nlos);
+          EXPECT_EQ(l.cls, SignalClass::Nlos);
           EXPECT_NEAR(l.extra_m, tr.paths[0].extra_m, 1e-6);
           EXPECT_EQ(l.reflections, tr.paths[0].reflections);
           const double model = l.geometric_range_m + l.extra_m +

@@ -132,13 +132,13 @@ CleanedFootprint FootprintCleaner::clean(const std::vector<Eigen::Vector2d>& rin
   CleanedFootprint result;
   const auto open = open_dedup(ring);
   if (open.size() < 3) {
-    result.status = FootprintStatus::degenerate;
+    result.status = FootprintStatus::Degenerate;
     result.reason = "fewer than 3 distinct vertices";
     return result;
   }
   for (const auto& p : open) {
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
-      result.status = FootprintStatus::invalid;
+      result.status = FootprintStatus::Invalid;
       result.reason = "non-finite coordinate";
       return result;
     }
@@ -146,7 +146,7 @@ CleanedFootprint FootprintCleaner::clean(const std::vector<Eigen::Vector2d>& rin
   const GEOSContextHandle_t ctx = impl_->ctx;
   auto poly = impl_->make_polygon(open);
   if (!poly) {
-    result.status = FootprintStatus::invalid;
+    result.status = FootprintStatus::Invalid;
     result.reason = "GEOS could not build the ring";
     return result;
   }
@@ -160,21 +160,21 @@ CleanedFootprint FootprintCleaner::clean(const std::vector<Eigen::Vector2d>& rin
     }
     Impl::Geom fixed(GEOSMakeValid_r(ctx, poly.get()), Impl::GeomDeleter{ctx});
     if (!fixed) {
-      result.status = FootprintStatus::invalid;
+      result.status = FootprintStatus::Invalid;
       return result;
     }
     impl_->collect(fixed.get(), result.polygons);
-    result.status = FootprintStatus::repaired;
+    result.status = FootprintStatus::Repaired;
   }
   impl_->finish(result.polygons);
   if (result.polygons.empty()) {
-    if (result.status == FootprintStatus::ok) {
-      result.status = FootprintStatus::degenerate;
+    if (result.status == FootprintStatus::Ok) {
+      result.status = FootprintStatus::Degenerate;
       result.reason = "area below the minimum";
     } else if (std::abs(signed_area_m2(open)) < impl_->min_area_m2) {
-      result.status = FootprintStatus::degenerate;  // e.g. collinear vertices
+      result.status = FootprintStatus::Degenerate;  // e.g. collinear vertices
     } else {
-      result.status = FootprintStatus::invalid;
+      result.status = FootprintStatus::Invalid;
       if (result.reason.empty()) result.reason = "no polygon left after repair";
     }
   }

@@ -126,24 +126,24 @@ class BuildingReader {
     }
     auto cleaned = cleaner_.clean(ring);
     switch (cleaned.status) {
-      case FootprintStatus::degenerate:
+      case FootprintStatus::Degenerate:
         ++report_.dropped_degenerate;
         return;
-      case FootprintStatus::invalid:
+      case FootprintStatus::Invalid:
         ++report_.dropped_invalid;
         return;
-      case FootprintStatus::repaired:
+      case FootprintStatus::Repaired:
         ++report_.repaired;
         break;
-      case FootprintStatus::ok:
+      case FootprintStatus::Ok:
         break;
     }
     for (auto& poly : cleaned.polygons) {
       switch (proto.height_source) {
-        case HeightSource::building_levels:
+        case HeightSource::BuildingLevels:
           ++report_.height_from_levels;
           break;
-        case HeightSource::city_default:
+        case HeightSource::CityDefault:
           ++report_.height_from_default;
           break;
         default:
@@ -179,13 +179,13 @@ class BuildingReader {
     if (!levels) levels = number_or_text(props, "levels", true);
     if (h) {
       b.height_m = *h;
-      b.height_source = HeightSource::tag_height;
+      b.height_source = HeightSource::TagHeight;
     } else if (levels) {
       b.height_m = *levels * options_.storey_height_m;
-      b.height_source = HeightSource::building_levels;
+      b.height_source = HeightSource::BuildingLevels;
     } else {
       b.height_m = options_.default_height_m;
-      b.height_source = HeightSource::city_default;
+      b.height_source = HeightSource::CityDefault;
     }
     if (const auto s = props.find("height_source"); s != props.end() && s->is_string()) {
       const auto source = height_source_from_string(s->get<std::string>());

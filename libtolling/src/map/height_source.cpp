@@ -5,21 +5,21 @@ namespace urbantoll::map {
 
 std::string_view to_string(HeightSource source) {
   switch (source) {
-    case HeightSource::tag_height:
+    case HeightSource::TagHeight:
       return "tag_height";
-    case HeightSource::building_levels:
+    case HeightSource::BuildingLevels:
       return "building_levels";
-    case HeightSource::city_default:
+    case HeightSource::CityDefault:
       return "city_default";
-    case HeightSource::scene:
+    case HeightSource::Scene:
       return "scene";
   }
   return "city_default";
 }
 
 std::optional<HeightSource> height_source_from_string(std::string_view name) {
-  for (auto s : {HeightSource::tag_height, HeightSource::building_levels, HeightSource::city_default,
-                 HeightSource::scene}) {
+  for (auto s : {HeightSource::TagHeight, HeightSource::BuildingLevels, HeightSource::CityDefault,
+                 HeightSource::Scene}) {
     if (to_string(s) == name) return s;
   }
   return std::nullopt;

@@ -97,7 +97,7 @@ struct PendingBuilding {
   std::int64_t id = 0;
   std::vector<std::vector<LonLat>> outers;
   double height_m = 0.0;
-  HeightSource source = HeightSource::city_default;
+  HeightSource source = HeightSource::CityDefault;
 };
 
 struct Bounds {
@@ -128,15 +128,15 @@ void set_height(const osmium::TagList& tags, const OsmImportOptions& options, Im
   if (!height_tag.empty() && !height) ++report.height_tags_unparsed;
   if (height) {
     b.height_m = *height;
-    b.source = HeightSource::tag_height;
+    b.source = HeightSource::TagHeight;
   } else if (levels && *levels > 0.0) {
     const double roof = (options.count_roof_levels && roof_levels) ? *roof_levels : 0.0;
     b.height_m = (*levels + roof) * options.storey_height_m;
-    b.source = HeightSource::building_levels;
+    b.source = HeightSource::BuildingLevels;
   } else {
     if (!levels_tag.empty()) ++report.height_tags_unparsed;
     b.height_m = options.default_building_height_m;
-    b.source = HeightSource::city_default;
+    b.source = HeightSource::CityDefault;
   }
 }
 
@@ -375,8 +375,8 @@ void build_buildings(const std::vector<PendingBuilding>& pending, const EnuConve
       ring.reserve(outer.size());
       for (const auto& ll : outer) ring.push_back(to_enu(ll.lon_deg, ll.lat_deg));
       auto cleaned = cleaner.clean(ring);
-      if (cleaned.status == FootprintStatus::repaired) repaired = true;
-      if (cleaned.status == FootprintStatus::degenerate) degenerate = true;
+      if (cleaned.status == FootprintStatus::Repaired) repaired = true;
+      if (cleaned.status == FootprintStatus::Degenerate) degenerate = true;
       for (auto& poly : cleaned.polygons) {
         Building b;
         b.id = p.id;
@@ -391,10 +391,10 @@ void build_buildings(const std::vector<PendingBuilding>& pending, const EnuConve
       ++report.buildings_kept;
       if (repaired) ++report.buildings_repaired;
       switch (p.source) {
-        case HeightSource::tag_height:
+        case HeightSource::TagHeight:
           ++report.height_from_tag;
           break;
-        case HeightSource::building_levels:
+        case HeightSource::BuildingLevels:
           ++report.height_from_levels;
           break;
         default:

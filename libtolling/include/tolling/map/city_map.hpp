@@ -12,7 +12,7 @@
 namespace urbantoll::map {
 
 /// Where a building's height came from (documented per source in docs/map-import.md).
-enum class HeightSource { tag_height, building_levels, city_default, scene };
+enum class HeightSource { TagHeight, BuildingLevels, CityDefault, Scene };
 
 /// An extruded building: footprint polygon (counter-clockwise, not closed, east/north metres in
 /// the map's local frame) from the ground (up = 0 at the origin's height) to height_m.
@@ -20,7 +20,7 @@ struct Building {
   std::int64_t id = 0;  // OSM way/relation id, or a scene's own number
   std::vector<Eigen::Vector2d> footprint_en_m;
   double height_m = 0.0;
-  HeightSource height_source = HeightSource::city_default;
+  HeightSource height_source = HeightSource::CityDefault;
 };
 
 /// A junction or shape point of the road network.

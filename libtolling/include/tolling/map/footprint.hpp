@@ -9,10 +9,10 @@
 
 namespace urbantoll::map {
 
-enum class FootprintStatus { ok, repaired, degenerate, invalid };
+enum class FootprintStatus { Ok, Repaired, Degenerate, Invalid };
 
 struct CleanedFootprint {
-  FootprintStatus status = FootprintStatus::ok;
+  FootprintStatus status = FootprintStatus::Ok;
   /// Valid polygons (outer rings only, counter-clockwise, not closed). A repair may split one
   /// outline into several polygons; empty when status is degenerate or invalid.
   std::vector<std::vector<Eigen::Vector2d>> polygons;
