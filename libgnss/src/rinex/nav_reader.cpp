@@ -5,20 +5,29 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <string>
 #include <utility>
 
+#include "../text/fields.hpp"
+#include "../text/line_reader.hpp"
 #include "gnss/core/error.hpp"
-#include "nav_fields.hpp"
 
 namespace urbantoll::gnss {
 namespace {
 
-using nav_fields::column;
-using nav_fields::FieldStatus;
-using nav_fields::rest_of;
-using nav_fields::trim;
+using text::column;
+using text::FieldStatus;
+using text::is_blank;
+using text::rest_of;
+using text::trim;
+
+/// Navigation files: a last line without end-of-line is read like any other, no length limit.
+constexpr text::LineRules kNavLineRules{};
+
+/// Fortran D/E reals and I fields.
+FieldStatus parse_real(std::string_view field, double& out) {
+  return text::parse_real(field, out, text::Exponent::Allowed);
+}
 
 constexpr double kSecondsPerWeek = 604800.0;
 constexpr double kSecondsPerDay = 86400.0;
@@ -55,7 +64,7 @@ int days_in_month(int year, int month) {
 
 class NavParser {
  public:
-  NavParser(std::string_view text, const std::string& name) : text_(text), name_(name) {}
+  explicit NavParser(text::LineReader& in) : in_(in) {}
 
   NavFileContents parse() {
     parse_version_line();
@@ -67,18 +76,15 @@ class NavParser {
  private:
   // ---- lines and errors ----------------------------------------------------------------
   bool next_line() {
-    if (pos_ >= text_.size()) return false;
-    std::size_t end = text_.find('\n', pos_);
-    if (end == std::string_view::npos) end = text_.size();
-    line_ = text_.substr(pos_, end - pos_);
-    if (!line_.empty() && line_.back() == '\r') line_.remove_suffix(1);
-    pos_ = end + 1;
-    ++line_no_;
+    if (!in_.next(line_)) return false;
+    line_no_ = in_.line_number();
     return true;
   }
 
-  [[noreturn]] void fail(const std::string& what) const { throw ParseError(name_, line_no_, what); }
-  [[noreturn]] void fail_at(long line, const std::string& what) const { throw ParseError(name_, line, what); }
+  [[noreturn]] void fail(const std::string& what) const { throw ParseError(in_.name(), line_no_, what); }
+  [[noreturn]] void fail_at(long line, const std::string& what) const {
+    throw ParseError(in_.name(), line, what);
+  }
 
   bool v3() const { return version_centi_ >= 300; }
 
@@ -86,7 +92,7 @@ class NavParser {
   double real_at(std::size_t col, std::size_t width) const {
     double v = 0.0;
     const std::string_view f = column(line_, col, width);
-    if (nav_fields::parse_real(f, v) == FieldStatus::Bad) {
+    if (parse_real(f, v) == FieldStatus::Bad) {
       fail("bad number " + quoted(f) + " in columns " + std::to_string(col + 1) + "-" +
            std::to_string(col + width));
     }
@@ -97,7 +103,7 @@ class NavParser {
   int int_at(std::size_t col, std::size_t width, const char* what, bool blank_ok = false) const {
     int v = 0;
     const std::string_view f = column(line_, col, width);
-    const FieldStatus r = nav_fields::parse_integer(f, v);
+    const FieldStatus r = text::parse_integer(f, v);
     if (r == FieldStatus::Bad || (r == FieldStatus::Blank && !blank_ok)) {
       fail(std::string("bad ") + what + " " + quoted(f) + " in columns " + std::to_string(col + 1) + "-" +
            std::to_string(col + width));
@@ -106,7 +112,7 @@ class NavParser {
   }
 
   void require_blank_from(std::size_t col) const {
-    if (!nav_fields::blank(rest_of(line_, col))) {
+    if (!is_blank(rest_of(line_, col))) {
       fail("unexpected text " + quoted(trim(rest_of(line_, col))) + " after column " + std::to_string(col));
     }
   }
@@ -141,7 +147,7 @@ class NavParser {
     }
     double version = 0.0;
     const std::string_view vf = column(line_, 0, 9);
-    if (nav_fields::parse_real(vf, version) != FieldStatus::Ok) fail("bad RINEX version " + quoted(vf));
+    if (parse_real(vf, version) != FieldStatus::Ok) fail("bad RINEX version " + quoted(vf));
     version_centi_ = static_cast<int>(std::lround(version * 100.0));
     // Later 3.0x revisions could change record layouts (3.05 added a GLONASS line): refuse them.
     const bool known =
@@ -286,7 +292,7 @@ class NavParser {
     } else {
       // I2,1X,I2.2,1X,I2,1X,I2,1X,I2,1X,I2,F5.1,3D19.12
       r.letter = out_.summary.system;
-      if (nav_fields::blank(column(line_, 0, 2))) fail("expected a record start, found a continuation line");
+      if (is_blank(column(line_, 0, 2))) fail("expected a record start, found a continuation line");
       if (line_.size() < 22) fail("record start line too short (" + std::to_string(line_.size()) + " chars)");
       for (const std::size_t c : std::array<std::size_t, 5>{2, 5, 8, 11, 14}) require_space_at(c);
       r.prn = int_at(0, 2, "satellite number");
@@ -326,11 +332,11 @@ class NavParser {
         fail("truncated record " + sat + ": file ends after " + std::to_string(k - 1) + " of " +
              std::to_string(count) + " broadcast-orbit lines");
       }
-      if (line_.size() <= indent || !nav_fields::blank(line_.substr(0, indent))) {
+      if (line_.size() <= indent || !is_blank(line_.substr(0, indent))) {
         fail("truncated record " + sat + ": broadcast-orbit line " + std::to_string(k) + " of " +
              std::to_string(count) + " expected");
       }
-      if (nav_fields::blank(line_)) fail("blank line inside record " + sat);
+      if (is_blank(line_)) fail("blank line inside record " + sat);
       r.line_no[k] = line_no_;
       for (std::size_t i = 0; i < 4; ++i) r.v[k][i] = real_at(indent + kFieldWidth * i, kFieldWidth);
       require_blank_from(indent + 4 * kFieldWidth);
@@ -340,7 +346,7 @@ class NavParser {
   void parse_records() {
     RawRecord r;
     while (next_line()) {
-      if (nav_fields::blank(line_)) continue;  // blank lines between records carry nothing
+      if (is_blank(line_)) continue;  // blank lines between records carry nothing
       const std::size_t lines = parse_epoch_line(r);
       read_orbit_lines(r, lines);
       switch (r.letter) {
@@ -483,9 +489,7 @@ class NavParser {
     return g;
   }
 
-  std::string_view text_;
-  const std::string& name_;
-  std::size_t pos_ = 0;
+  text::LineReader& in_;
   long line_no_ = 0;
   std::string_view line_;
   int version_centi_ = 0;
@@ -503,19 +507,19 @@ void commit(const NavFileContents& c, NavStore& store) {
 }  // namespace
 
 NavFileContents parse_rinex_nav(std::string_view text, const std::string& source_name) {
-  return NavParser(text, source_name).parse();
+  text::LineReader in(text, source_name, kNavLineRules);
+  return NavParser(in).parse();
 }
 
 NavFileContents parse_rinex_nav_file(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  std::ifstream in(file, std::ios::binary | std::ios::ate);
-  if (!in) throw ParseError(name, 0, "cannot open file");
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw ParseError(name, 0, "cannot determine the file size");
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  if (!in.read(text.data(), size)) throw ParseError(name, 0, "read error");
-  return parse_rinex_nav(text, name);
+  text::LineReader in(file, kNavLineRules);
+  return NavParser(in).parse();
+}
+
+std::optional<double> parse_rinex_real(std::string_view field) {
+  double v = 0.0;
+  if (parse_real(field, v) == FieldStatus::Bad) return std::nullopt;
+  return v;
 }
 
 NavFileSummary read_rinex_nav(const std::filesystem::path& file, NavStore& store) {

@@ -1,32 +1,36 @@
-// Streaming RINEX 2.10/2.11 and 3.02-3.05 observation reader: a buffered line source, the header
+// Streaming RINEX 2.10/2.11 and 3.02-3.05 observation reader (on the shared line reader): header
 // parser and the epoch decoder that keeps the primary L1-band signal of every satellite.
 #include "gnss/rinex/obs_reader.hpp"
 
 #include <algorithm>
 #include <array>
 #include <bitset>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <string_view>
 #include <utility>
 
-#include "fast_parse.hpp"
+#include "../text/fields.hpp"
+#include "../text/line_reader.hpp"
 
 namespace urbantoll::gnss {
 namespace {
 
-using rinex_detail::column;
-using rinex_detail::FieldStatus;
-using rinex_detail::is_blank;
-using rinex_detail::parse_fixed;
-using rinex_detail::parse_int;
-using rinex_detail::rest_of;
-using rinex_detail::trim;
+using text::column;
+using text::FieldStatus;
+using text::is_blank;
+using text::rest_of;
+using text::trim;
 
-constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
-constexpr std::size_t kMaxLineBytes = std::size_t{64} << 10;
+/// Observation files: a last line without end-of-line means the file was cut (the last value may
+/// be cut short and still parse); a trailing DOS end-of-file marker is tolerated; lines <= 64 KiB.
+constexpr text::LineRules kObsLineRules{
+    .reject_unterminated_last_line = true, .dos_eof_marker = true, .max_line_bytes = std::size_t{64} << 10};
+
+/// Fortran F fields (no exponent) and I fields.
+FieldStatus parse_fixed(std::string_view field, double& out) {
+  return text::parse_real(field, out, text::Exponent::Forbidden);
+}
+FieldStatus parse_int(std::string_view field, int& out) { return text::parse_integer(field, out); }
 
 // Systems are indexed like GnssSystem (G R E C J S), plus IRNSS ('I'): a valid RINEX 3 system
 // that is validated but never output (GnssSystem has no IRNSS).
@@ -121,77 +125,6 @@ bool known_label(std::string_view label, bool v2) {
   return std::find(kCommon.begin(), kCommon.end(), label) != kCommon.end();
 }
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
-/// Hands out the lines of a file as views into one large buffer (valid until the next call).
-/// Strips "\n" / "\r\n". A last line without end-of-line means the file was cut: ParseError.
-class LineReader {
- public:
-  explicit LineReader(const std::filesystem::path& path)
-      : name_(path.string()), buffer_(std::make_unique_for_overwrite<char[]>(kBufferBytes)) {
-    file_.reset(std::fopen(path.c_str(), "rb"));
-    if (!file_) throw ParseError(name_, 0, std::string("cannot open file: ") + std::strerror(errno));
-  }
-
-  bool next(std::string_view& line) {
-    for (;;) {
-      const char* start = buffer_.get() + begin_;
-      const auto* nl = static_cast<const char*>(std::memchr(start, '\n', end_ - begin_));
-      if (nl != nullptr) {
-        auto len = static_cast<std::size_t>(nl - start);
-        begin_ += len + 1;
-        consumed_ += len + 1;
-        ++line_;
-        if (len > 0 && start[len - 1] == '\r') --len;
-        line = std::string_view(start, len);
-        return true;
-      }
-      if (eof_) {
-        if (begin_ == end_) return false;
-        const std::string_view rest(start, end_ - begin_);
-        consumed_ += rest.size();
-        begin_ = end_;
-        if (rest == "\x1a") return false;  // DOS end-of-file marker
-        ++line_;
-        throw ParseError(name_, line_, "file truncated: last line has no end-of-line");
-      }
-      refill();
-    }
-  }
-
-  const std::string& name() const { return name_; }
-  long line_number() const { return line_; }
-  std::uint64_t consumed() const { return consumed_; }
-
- private:
-  void refill() {
-    const std::size_t pending = end_ - begin_;
-    if (pending >= kMaxLineBytes) throw ParseError(name_, line_ + 1, "line longer than 64 KiB");
-    if (begin_ > 0) {
-      std::memmove(buffer_.get(), buffer_.get() + begin_, pending);
-      begin_ = 0;
-      end_ = pending;
-    }
-    const std::size_t n = std::fread(buffer_.get() + end_, 1, kBufferBytes - end_, file_.get());
-    if (n == 0) {
-      if (std::ferror(file_.get()) != 0) throw ParseError(name_, line_ + 1, "read error");
-      eof_ = true;
-    }
-    end_ += n;
-  }
-
-  std::string name_;
-  std::unique_ptr<std::FILE, FileCloser> file_;
-  std::unique_ptr<char[]> buffer_;
-  std::size_t begin_ = 0;
-  std::size_t end_ = 0;
-  bool eof_ = false;
-  long line_ = 0;
-  std::uint64_t consumed_ = 0;
-};
-
 /// Indices (into a system's observation types) of the four observables of one signal.
 struct Signal {
   int code = -1;
@@ -221,7 +154,8 @@ struct PendingList {
 
 class RinexObsReader::Impl {
  public:
-  Impl(const std::filesystem::path& file, RinexObsOptions options) : in_(file), options_(options) {
+  Impl(const std::filesystem::path& file, RinexObsOptions options)
+      : in_(file, kObsLineRules), options_(options) {
     read_header();
   }
 
@@ -868,7 +802,7 @@ class RinexObsReader::Impl {
 
   std::size_t v2_types_count() const { return header_.obs_types.begin()->second.size(); }
 
-  LineReader in_;
+  text::LineReader in_;
   RinexObsOptions options_;
   RinexObsHeader header_;
   int version_x100_ = 0;

@@ -1,36 +1,22 @@
+// smartLoc text reader: pseudorange3 lines grouped into epochs by time stamp, odom3 kept aside;
+// tokens and numbers through the shared field parser (text/fields.hpp).
 #include "gnss/smartloc/smartloc_reader.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstring>
 
+#include "../text/fields.hpp"
 #include "gnss/core/constants.hpp"
 #include "gnss/core/error.hpp"
 
 namespace urbantoll::gnss {
 namespace {
 
-// Splits on blanks; returns the number of fields (at most `cap`).
+/// smartLoc lines are whitespace-separated tokens (shared tokenizer and number syntax).
 int split_fields(const std::string& s, std::string_view* fields, int cap) {
-  int n = 0;
-  std::size_t i = 0;
-  while (i < s.size() && n < cap) {
-    while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == '\r')) ++i;
-    if (i >= s.size()) break;
-    std::size_t j = i;
-    while (j < s.size() && s[j] != ' ' && s[j] != '\t' && s[j] != '\r') ++j;
-    fields[n++] = std::string_view(s).substr(i, j - i);
-    i = j;
-  }
-  return n;
+  return text::split_tokens(s, fields, cap);
 }
-
-bool to_double(std::string_view f, double& out) {
-  const char* b = f.data();
-  const char* e = b + f.size();
-  auto r = std::from_chars(b, e, out);
-  return r.ec == std::errc() && r.ptr == e && std::isfinite(out);
-}
+bool to_double(std::string_view f, double& out) { return text::parse_token(f, out); }
 
 std::optional<GnssSystem> smartloc_system(int code) {
   switch (code) {
