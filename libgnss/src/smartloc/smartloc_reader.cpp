@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "../text/fields.hpp"
+#include "../text/line_reader.hpp"
 #include "gnss/core/constants.hpp"
 #include "gnss/core/error.hpp"
 
@@ -13,7 +14,7 @@ namespace urbantoll::gnss {
 namespace {
 
 /// smartLoc lines are whitespace-separated tokens (shared tokenizer and number syntax).
-int split_fields(const std::string& s, std::string_view* fields, int cap) {
+int split_fields(std::string_view s, std::string_view* fields, int cap) {
   return text::split_tokens(s, fields, cap);
 }
 bool to_double(std::string_view f, double& out) { return text::parse_token(f, out); }
@@ -39,31 +40,21 @@ std::optional<GnssSystem> smartloc_system(int code) {
 
 }  // namespace
 
-SmartLocReader::SmartLocReader(const std::filesystem::path& file) : path_(file.string()) {
-  file_.reset(std::fopen(path_.c_str(), "rb"));
-  if (!file_) throw ParseError(path_, 0, std::string("cannot open: ") + std::strerror(errno));
-}
+SmartLocReader::SmartLocReader(const std::filesystem::path& file)
+    : path_(file.string()), in_(std::make_unique<text::LineReader>(file, text::LineRules{})) {}
 
 SmartLocReader::~SmartLocReader() = default;
 
 bool SmartLocReader::read_line() {
-  line_buf_.clear();
-  int ch;
-  bool any = false;
-  while ((ch = std::fgetc(file_.get())) != EOF) {
-    any = true;
-    ++bytes_;
-    if (ch == '\n') break;
-    line_buf_.push_back(static_cast<char>(ch));
-  }
-  if (!any) return false;
-  ++line_;
+  if (!in_->next(line_text_)) return false;
+  line_ = in_->line_number();
+  bytes_ = in_->consumed();
   return true;
 }
 
 void SmartLocReader::parse_pseudorange(SatObservation& obs, double& stamp) {
   std::string_view f[16];
-  const int n = split_fields(line_buf_, f, 16);
+  const int n = split_fields(line_text_, f, 16);
   if (n < 11) throw ParseError(path_, line_, "pseudorange3 line needs 11 fields, has " + std::to_string(n));
   double v[11];
   for (int k = 1; k < 11; ++k) {
@@ -106,12 +97,12 @@ bool SmartLocReader::next(ObsEpoch& out) {
       }
     }
     have_pending_ = false;
-    const std::size_t first = line_buf_.find_first_not_of(" \t\r");
-    if (first == std::string::npos) continue;  // blank line
-    const std::string_view head = std::string_view(line_buf_).substr(first);
+    const std::size_t first = line_text_.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos) continue;  // blank line
+    const std::string_view head = line_text_.substr(first);
     if (head.rfind("odom3", 0) == 0) {
       std::string_view f[16];
-      const int n = split_fields(line_buf_, f, 16);
+      const int n = split_fields(line_text_, f, 16);
       double t = 0, vx = 0, wz = 0;
       if (n < 8 || !to_double(f[1], t) || !to_double(f[2], vx) || !to_double(f[7], wz))
         throw ParseError(path_, line_, "malformed odom3 line");

@@ -3,14 +3,18 @@
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "gnss/obs/observation.hpp"
 
 namespace urbantoll::gnss {
+
+namespace text {
+class LineReader;  // the line reader of every text format (libgnss/src/text)
+}
 
 struct OdometrySample {
   double stamp_s = 0.0;
@@ -38,15 +42,10 @@ class SmartLocReader {
   bool read_line();
   void parse_pseudorange(SatObservation& obs, double& stamp);
 
-  struct FileCloser {
-    void operator()(std::FILE* f) const {
-      if (f) std::fclose(f);
-    }
-  };
   std::string path_;
-  std::unique_ptr<std::FILE, FileCloser> file_;
-  std::string line_buf_;
-  bool have_pending_ = false;  // line_buf_ holds a pseudorange line of the next epoch
+  std::unique_ptr<text::LineReader> in_;
+  std::string_view line_text_;  // the current line, valid until the next read_line()
+  bool have_pending_ = false;   // line_text_ holds a pseudorange line of the next epoch
   bool eof_ = false;
   long line_ = 0;
   std::uint64_t bytes_ = 0;
