@@ -11,6 +11,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "clock_util.h"
 #include "rinex_obs.h"
 #include "synthetic.h"
 #include "urbantoll.h"
@@ -21,20 +22,6 @@ static void usage(void) {
           "         [--prefix P] [--domain D] [--readers R] [--match-timeout S] [--fix-timeout S]\n"
           "         [--rate EPOCHS_PER_S] [--no-fixes] [--print-fixes]\n");
   exit(2);
-}
-
-static double now_s(int clock) {
-  struct timespec ts;
-  clock_gettime(clock, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-static void sleep_s(double s) {
-  if (s <= 0) return;
-  struct timespec ts;
-  ts.tv_sec = (time_t)s;
-  ts.tv_nsec = (long)((s - (double)ts.tv_sec) * 1e9);
-  nanosleep(&ts, NULL);
 }
 
 static void check(dds_return_t rc, const char* what) {

@@ -40,6 +40,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "clock_util.h"
 #include "rinex_obs.h"
 #include "urbantoll.h"
 
@@ -56,20 +57,6 @@ static void usage(void) {
           "modes: future-vehicle max-seq seq-restart forged-positions bad-stamp bad-week evil-ids\n"
           "       many-ids plain\n");
   exit(2);
-}
-
-static double now_s(clockid_t clock) {
-  struct timespec ts;
-  clock_gettime(clock, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-static void sleep_s(double s) {
-  if (s <= 0) return;
-  struct timespec ts;
-  ts.tv_sec = (time_t)s;
-  ts.tv_nsec = (long)((s - (double)ts.tv_sec) * 1e9);
-  nanosleep(&ts, NULL);
 }
 
 static void check(dds_return_t rc, const char* what) {
