@@ -26,16 +26,8 @@ using test::hong_kong;
 using test::satellite_at;
 using test::SatSpec;
 
-// Ten GPS and three BeiDou satellites over Hong Kong (the RAIM test's sky).
-const test::Sky kSky = {
-    {GnssSystem::Gps, 2, 10.0, 70.0},      {GnssSystem::Gps, 5, 60.0, 35.0},
-    {GnssSystem::Gps, 6, 95.0, 15.0},      {GnssSystem::Gps, 9, 130.0, 55.0},
-    {GnssSystem::Gps, 12, 170.0, 25.0},    {GnssSystem::Gps, 13, 205.0, 45.0},
-    {GnssSystem::Gps, 17, 250.0, 18.0},    {GnssSystem::Gps, 19, 285.0, 60.0},
-    {GnssSystem::Gps, 25, 320.0, 30.0},    {GnssSystem::Gps, 29, 350.0, 12.0},
-    {GnssSystem::Beidou, 7, 120.0, 80.0},  {GnssSystem::Beidou, 14, 300.0, 40.0},
-    {GnssSystem::Beidou, 21, 200.0, 30.0},
-};
+// Ten GPS and three BeiDou satellites over Hong Kong (tests/support).
+const test::Sky kSky = test::hong_kong_sky();
 constexpr double kSigma_m = 1.5;
 constexpr double kGpsClock_m = 3000.0, kBdsClock_m = -700.0;
 

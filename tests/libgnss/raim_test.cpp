@@ -26,18 +26,8 @@ using test::satellite_at;
 using test::SatSpec;
 constexpr double kDeg = kDegToRad;
 
-// Ten GPS and three BeiDou satellites over Hong Kong. (With only two BeiDou satellites a fault on
-// one of them would be unidentifiable: their residual-projector rows are proportional, so both
-// normalised residuals are equal; three make the largest correlation 0.54.)
-const std::vector<SatSpec> kSky = {
-    {GnssSystem::Gps, 2, 10.0, 70.0},      {GnssSystem::Gps, 5, 60.0, 35.0},
-    {GnssSystem::Gps, 6, 95.0, 15.0},      {GnssSystem::Gps, 9, 130.0, 55.0},
-    {GnssSystem::Gps, 12, 170.0, 25.0},    {GnssSystem::Gps, 13, 205.0, 45.0},
-    {GnssSystem::Gps, 17, 250.0, 18.0},    {GnssSystem::Gps, 19, 285.0, 60.0},
-    {GnssSystem::Gps, 25, 320.0, 30.0},    {GnssSystem::Gps, 29, 350.0, 12.0},
-    {GnssSystem::Beidou, 7, 120.0, 80.0},  {GnssSystem::Beidou, 14, 300.0, 40.0},
-    {GnssSystem::Beidou, 21, 200.0, 30.0},
-};
+// Ten GPS and three BeiDou satellites over Hong Kong (tests/support).
+const test::Sky kSky = test::hong_kong_sky();
 constexpr double kSigma = 1.5;
 
 MeasurementSet make_set(const Frame& f, const std::vector<double>& bias_m) {

@@ -96,4 +96,19 @@ struct SatSpec {
 };
 using Sky = std::vector<SatSpec>;
 
+/// Ten GPS and three BeiDou satellites over Hong Kong (hong_kong()). With only two BeiDou
+/// satellites a fault on one of them would be unidentifiable: their residual-projector rows are
+/// proportional, so both normalised residuals are equal; three make the largest correlation 0.54.
+inline Sky hong_kong_sky() {
+  return {
+      {gnss::GnssSystem::Gps, 2, 10.0, 70.0},      {gnss::GnssSystem::Gps, 5, 60.0, 35.0},
+      {gnss::GnssSystem::Gps, 6, 95.0, 15.0},      {gnss::GnssSystem::Gps, 9, 130.0, 55.0},
+      {gnss::GnssSystem::Gps, 12, 170.0, 25.0},    {gnss::GnssSystem::Gps, 13, 205.0, 45.0},
+      {gnss::GnssSystem::Gps, 17, 250.0, 18.0},    {gnss::GnssSystem::Gps, 19, 285.0, 60.0},
+      {gnss::GnssSystem::Gps, 25, 320.0, 30.0},    {gnss::GnssSystem::Gps, 29, 350.0, 12.0},
+      {gnss::GnssSystem::Beidou, 7, 120.0, 80.0},  {gnss::GnssSystem::Beidou, 14, 300.0, 40.0},
+      {gnss::GnssSystem::Beidou, 21, 200.0, 30.0},
+  };
+}
+
 }  // namespace urbantoll::test
