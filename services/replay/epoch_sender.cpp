@@ -12,7 +12,7 @@
 namespace urbantoll::replay {
 
 EpochSender::EpochSender(ReplayParticipant& participant, const std::vector<Source>& sources,
-                         const std::vector<Vehicle>& vehicles, Outbox& outbox, double retry_window_s)
+                         const std::vector<Vehicle>& vehicles, Outbox* outbox, double retry_window_s)
     : participant_(participant),
       sources_(sources),
       vehicles_(vehicles),
@@ -38,12 +38,12 @@ void EpochSender::write(dds::GnssEpoch& sample) {
 
 void EpochSender::resend_if_new_reader() {
   const std::uint64_t matched = participant_.epoch_readers_matched();
-  if (matched == readers_seen_) return;
+  if (!outbox_ || matched == readers_seen_) return;
   readers_seen_ = matched;
   // A new epoch reader: a server (re)started. It has none of the epochs the previous one did not
   // answer; send them again, in time order, before any new epoch (a restarted server orders each
   // vehicle's epochs by time; an epoch already stored is answered with the stored fix).
-  std::vector<Outbox::Pending> pending = outbox_.unanswered();
+  std::vector<Outbox::Pending> pending = outbox_->unanswered();
   std::stable_sort(pending.begin(), pending.end(),
                    [this](const Outbox::Pending& a, const Outbox::Pending& b) {
                      return epoch_time_s(sources_[vehicles_[a.vehicle].source].epochs[a.epoch]) <
@@ -63,7 +63,7 @@ void EpochSender::resend_if_new_reader() {
 
 void EpochSender::send(std::size_t vehicle, std::uint64_t seq, std::size_t epoch, dds::GnssEpoch& sample) {
   resend_if_new_reader();
-  outbox_.sent(vehicle, seq, epoch);
+  if (outbox_) outbox_->sent(vehicle, seq, epoch);
   write(sample);
 }
 
@@ -72,7 +72,7 @@ void EpochSender::write_unkept(dds::GnssEpoch& sample) { write(sample); }
 void EpochSender::wait_answers(double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   int polls = 0;
-  while (outbox_.outstanding() > 0 && std::chrono::steady_clock::now() < deadline) {
+  while (outbox_ && outbox_->outstanding() > 0 && std::chrono::steady_clock::now() < deadline) {
     resend_if_new_reader();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     // Every 200 ms, take what the reader holds: a missed notification must not look like a loss.

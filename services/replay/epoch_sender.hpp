@@ -16,9 +16,11 @@ namespace urbantoll::replay {
 
 class EpochSender {
  public:
-  /// retry_window_s: how long a write may keep failing before the replay gives up.
+  /// retry_window_s: how long a write may keep failing before the replay gives up. outbox: where
+  /// sent epochs wait for their answer; null when no fix is read (nothing could answer them: they
+  /// are neither kept nor re-sent).
   EpochSender(ReplayParticipant& participant, const std::vector<Source>& sources,
-              const std::vector<Vehicle>& vehicles, Outbox& outbox, double retry_window_s);
+              const std::vector<Vehicle>& vehicles, Outbox* outbox, double retry_window_s);
 
   /// Sends epoch `epoch` of vehicle `vehicle` under sequence `seq` (re-sending first if a new
   /// server appeared); throws std::runtime_error once writes failed for the whole retry window.
@@ -37,7 +39,7 @@ class EpochSender {
   ReplayParticipant& participant_;
   const std::vector<Source>& sources_;
   const std::vector<Vehicle>& vehicles_;
-  Outbox& outbox_;
+  Outbox* outbox_;
   double retry_window_s_;
   std::uint64_t readers_seen_;
   std::uint64_t resent_ = 0, retries_ = 0;

@@ -108,14 +108,16 @@ int run_replay(const ReplayArgs& a) {
   std::vector<std::string> ids;
   ids.reserve(vehicles.size());
   for (const auto& v : vehicles) ids.push_back(v.id);
+  // Fixes are read (and so epochs answered) only when they are waited for or written out: a
+  // vehicle identity under DDS Security may not read them.
+  const bool reads_fixes = a.wait_fixes_s > 0.0 || !a.out.empty();
   replay::Outbox outbox(ids);
   replay::FixCollector collector(!a.out.empty(), a.out_vehicle, &outbox);
   replay::ReplayDdsOptions dds_options;  // (security helper: interfaces / partitions are set here too)
   dds_options.security = service::SecurityOptions{a.security_dir, a.identity};
   dds_options.interfaces = a.interfaces;
   dds_options.epoch_partitions = split_commas(a.partition);
-  replay::ReplayParticipant participant(
-      a.domain, ids, a.wait_fixes_s > 0.0 || !a.out.empty() ? &collector : nullptr, dds_options);
+  replay::ReplayParticipant participant(a.domain, ids, reads_fixes ? &collector : nullptr, dds_options);
 
   const auto nav_files = split_commas(a.nav);
   if (!nav_files.empty()) {
@@ -149,7 +151,8 @@ int run_replay(const ReplayArgs& a) {
       phase_s[i] = interval_s * static_cast<double>(i) / static_cast<double>(vehicles.size());
   }
   replay::EpochMerge merge(sources, vehicles);
-  replay::EpochSender sender(participant, sources, vehicles, outbox, a.retry_window_s);
+  replay::EpochSender sender(participant, sources, vehicles, reads_fixes ? &outbox : nullptr,
+                             a.retry_window_s);
   ProgressBar bar("replay", merge.total());
   std::size_t published = 0;  // valid epochs
   std::size_t injected = 0;

@@ -23,9 +23,6 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-fail=0
-ok() { echo "  ok   $1"; }
-bad() { echo "  FAIL $1"; fail=1; }
 rows() { sqlite3 "$work/fixes.db" "select count(*) from fixes" 2> /dev/null || echo 0; }
 start_server() {  # start_server LOG
   "$bin/urbantoll" serve --domain $domain --db "$work/fixes.db" --metrics-port 0 --nav "$nav" --duration 300 \

@@ -35,9 +35,6 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-fail=0
-ok() { echo "  ok   $1"; }
-bad() { echo "  FAIL $1"; fail=1; }
 check() {  # check CONDITION-RESULT(0/1) TEXT
   if [ "$1" = 0 ]; then ok "$2"; else bad "$2"; fi
 }
@@ -76,7 +73,6 @@ PY
   echo "e2e_hostile: this server has no --interfaces: loopback participant profile for Cyclone DDS"
 fi
 
-free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
 domain=0 port=0 slog=""
 start_server() {  # start_server NAME DOMAIN [serve options...]: 0 when /metrics answers
   local name=$1

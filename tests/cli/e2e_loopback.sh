@@ -17,10 +17,7 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-fail=0
-ok() { echo "  ok   $1"; }
-bad() { echo "  FAIL $1"; fail=1; }
+port=$(free_port)
 
 "$bin/urbantoll" solve --quiet --obs "$hk/COM3_190428_124409.obs" --nav "$nav" --out "$work/solve.csv"
 "$bin/urbantoll" serve --domain $domain --db "$work/db" --metrics-port "$port" --duration 120 > "$work/serve.log" 2>&1 &

@@ -34,10 +34,7 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-fail=0
-ok() { echo "  ok   $1"; }
-bad() { echo "  FAIL $1"; fail=1; }
+port=$(free_port)
 rows() { sqlite3 "$work/fixes.db" "select count(*) from fixes where vehicle = '$1'" 2> /dev/null || echo 0; }
 wait_rows() {  # wait_rows VEHICLE N: up to 5 s for N rows; prints the count
   local n

@@ -33,10 +33,7 @@ if ! mount -t tmpfs -o size=16m tmpfs "$mnt" 2> /dev/null; then
   exit 0
 fi
 mounted=1
-fail=0
-ok() { echo "  ok   $1"; }
-bad() { echo "  FAIL $1"; fail=1; }
-port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+port=$(free_port)
 metric() { curl -sf "http://127.0.0.1:$port/metrics" | awk -v n="$1" '$1 == n {print $2}'; }
 health() { curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$port/health"; }
 

@@ -1,4 +1,11 @@
-# Sourced by the end-to-end scripts: stop a server process with SIGTERM and wait for it, bounded.
+# Sourced by the end-to-end scripts: check reporting (ok / bad, which sets fail=1), a free loopback
+# port, and a bounded stop of a server process (SIGTERM, then SIGKILL).
+fail=0
+ok() { echo "  ok   $1"; }
+bad() { echo "  FAIL $1"; fail=1; }
+free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+
+# Stop a server process with SIGTERM and wait for it, bounded.
 # stop_bounded PID [SECONDS]: returns the server's exit status, or 124 after SIGKILL when it did not
 # exit within SECONDS (default 20) of SIGTERM.
 stop_bounded() {
