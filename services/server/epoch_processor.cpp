@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 
 #include "common/dds_convert.hpp"
 #include "server/fix_record.hpp"
