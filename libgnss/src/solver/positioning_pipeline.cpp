@@ -1,6 +1,11 @@
 #include "gnss/solver/positioning_pipeline.hpp"
 
+#include <cmath>
 #include <stdexcept>
+
+#include "gnss/atmosphere/troposphere.hpp"
+#include "gnss/solver/measurement_model.hpp"
+#include "gnss/solver/wls.hpp"
 
 namespace urbantoll::gnss {
 
@@ -10,8 +15,8 @@ std::string PipelineOptions::validate() const {
     return "p_false_alarm and p_missed_detection must be in (0, 1)";
   if (build.system_mask == 0) return "no constellation selected";
   if (!(build.min_range_m < build.max_range_m)) return "min_range_m must be below max_range_m";
-  for (const std::string& e :
-       {wls.validate(), cn0_reference.validate(), fde.validate(), consensus.validate(), tracking.validate()})
+  for (const std::string& e : {wls.validate(), cn0_reference.validate(), fde.validate(), consensus.validate(),
+                               tracking.validate(), trench.validate()})
     if (!e.empty()) return e;
   return {};
 }
@@ -51,7 +56,8 @@ PositioningPipeline::PositioningPipeline(PipelineOptions options,
       thresholds_(thresholds_for(options_, std::move(thresholds))),
       estimator_(make_estimator(options_, thresholds_)),
       cn0_(options_.cn0_reference, options_.wls.cn0_ref_dbhz),
-      epoch_wls_(options_.wls) {}
+      epoch_wls_(options_.wls),
+      trench_(options_.trench) {}
 
 Fix PositioningPipeline::rejected(const ObsEpoch& epoch, EpochOrder::Verdict verdict) const {
   Fix fix;
@@ -95,11 +101,124 @@ Fix PositioningPipeline::solve_measurements(const MeasurementSet& ms, const GpsT
   const bool own_bds = options_.wls.beidou_klobuchar.valid || !context.nav;
   epoch_wls_.gps_klobuchar = own_gps ? options_.wls.gps_klobuchar : context.nav->gps_klobuchar;
   epoch_wls_.beidou_klobuchar = own_bds ? options_.wls.beidou_klobuchar : context.nav->beidou_klobuchar;
+  // Urban Trench stage (when the context gives sections): the estimator sees what it leaves.
+  const MeasurementSet* set = &ms;
+  TrenchSummary trench;
+  if (context.sections) {
+    const Eigen::Vector3d prior = trench_prior(ms, time, doy);
+    if (prior.isZero()) {
+      trench.state = TrenchState::NoPrior;
+    } else {
+      Eigen::Vector2d heading;
+      const bool moving = have_velocity_ && velocity_en_mps_.norm() >= options_.trench.min_heading_speed_mps;
+      if (moving) heading = velocity_en_mps_.normalized();
+      trench = trench_.apply(ms, prior, moving ? &heading : nullptr, *context.sections, epoch_wls_,
+                             time.tow_s(), doy, trench_ms_);
+      if (trench.state == TrenchState::Applied) set = &trench_ms_;
+    }
+  }
   Fix fix;
-  const Estimate e = estimator_->estimate(EpochInput{ms, time, doy, epoch_wls_, seed_m_, nullptr}, fix);
+  const Estimate e = estimator_->estimate(EpochInput{*set, time, doy, epoch_wls_, seed_m_, nullptr}, fix);
   if (e.seeds_next_epoch) seed_m_ = e.single_epoch.position_m;
   fix.mode = options_.mode;
+  fix.trench = trench;
+  if (trench.state == TrenchState::Applied) annotate_trench(ms, time, doy, fix);
+  remember_fix(fix);
   return fix;
+}
+
+Eigen::Vector3d PositioningPipeline::trench_prior(const MeasurementSet& ms, const GpsTime& time,
+                                                  double doy) const {
+  const double age_s = have_last_fix_ ? time - last_fix_time_ : 0.0;
+  if (have_last_fix_ && age_s >= 0.0 && age_s <= options_.trench.max_prior_age_s) {
+    // Moved on by the smoothed velocity: at 15 m/s a 1 s old fix is a third of a segment behind.
+    const Geodetic g = ecef_to_geodetic(last_fix_m_);
+    const Eigen::Matrix3d r = ecef_to_enu_rotation(g.lat_rad, g.lon_rad);
+    const Eigen::Vector3d v_enu(velocity_en_mps_.x(), velocity_en_mps_.y(), 0.0);
+    if (!have_velocity_) return last_fix_m_;
+    return last_fix_m_ + Eigen::Vector3d(r.transpose() * v_enu * age_s);
+  }
+  const WlsSolution sol = solve_wls(ms, epoch_wls_, time.tow_s(), doy, seed_m_);
+  return sol.valid ? sol.position_m : Eigen::Vector3d::Zero();
+}
+
+void PositioningPipeline::remember_fix(const Fix& fix) {
+  if (!fix.has_position() || !fix.position_m.allFinite()) return;
+  const Eigen::Matrix3d r = ecef_to_enu_rotation(fix.geodetic.lat_rad, fix.geodetic.lon_rad);
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();
+  bool have = false;
+  if (fix.velocity_mps.squaredNorm() > 0.0) {  // Track: the filter's Doppler-aided velocity
+    v = (r * fix.velocity_mps).head<2>();
+    have = true;
+  } else if (have_last_fix_) {
+    const double dt = fix.time - last_fix_time_;
+    // Differences of single-epoch fixes (metres of noise each): smoothed, and only over short gaps.
+    if (dt > 0.0 && dt <= 5.0) {
+      const Eigen::Vector2d dv = (r * (fix.position_m - last_fix_m_)).head<2>() / dt;
+      v = have_velocity_ ? Eigen::Vector2d(0.7 * velocity_en_mps_ + 0.3 * dv) : dv;
+      have = true;
+    }
+  }
+  velocity_en_mps_ = v;
+  have_velocity_ = have;
+  have_last_fix_ = true;
+  last_fix_m_ = fix.position_m;
+  last_fix_time_ = fix.time;
+}
+
+void PositioningPipeline::annotate_trench(const MeasurementSet& ms, const GpsTime& time, double doy,
+                                          Fix& fix) const {
+  const TrenchSats& sats = trench_.sats();
+  for (SatResult& r : fix.sat_results) {
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      if (!(ms[i].sat == r.sat)) continue;
+      r.trench_known = true;
+      r.trench_class = sats[i].prediction.signal_class;
+      r.reflections = sats[i].prediction.reflections;
+      r.extra_m = sats[i].prediction.extra_m;
+      r.correction_m = sats[i].correction_m;
+      break;
+    }
+  }
+  // The dropped satellites get their rows too, with residuals at the fix (as RAIM's excluded ones).
+  const bool at_fix = fix.has_position();
+  AtmosphereSite site;
+  if (at_fix) {
+    site.receiver = fix.geodetic;
+    site.tropo = epoch_wls_.troposphere ? make_tropo_context(fix.geodetic, doy) : TropoContext{};
+    site.gps_tow_s = time.tow_s();
+    site.bdt_tow_s = bdt_tow_s(site.gps_tow_s);
+  }
+  const Eigen::Matrix3d rf = ecef_to_enu_rotation(fix.geodetic.lat_rad, fix.geodetic.lon_rad);
+  for (std::size_t i = 0; i < ms.size() && fix.sat_results.size() < kMaxSatsPerEpoch; ++i) {
+    if (!sats[i].dropped) continue;
+    const Measurement& m = ms[i];
+    SatResult r;
+    r.sat = m.sat;
+    r.azimuth_rad = sats[i].azimuth_rad;
+    r.elevation_rad = sats[i].elevation_rad;
+    r.cn0_dbhz = m.cn0_dbhz;
+    r.excluded = true;
+    r.trench_dropped = true;
+    r.trench_known = true;
+    r.trench_class = sats[i].prediction.signal_class;
+    r.reflections = sats[i].prediction.reflections;
+    r.extra_m = sats[i].prediction.extra_m;
+    if (at_fix) {
+      const Eigen::Vector3d los = satellite_position_at_reception(m, fix.position_m) - fix.position_m;
+      PseudorangeTerms t;
+      const AzEl ae = azimuth_elevation(rf, los / los.norm());
+      t.azimuth_rad = ae.azimuth_rad;
+      t.elevation_rad = ae.elevation_rad;
+      model_atmosphere(m, epoch_wls_, site, t);
+      r.iono_m = t.iono_m;
+      r.tropo_m = t.tropo_m;
+      r.sigma_m = std::sqrt(pseudorange_variance_m2(m, epoch_wls_, t.elevation_rad, t.iono_m));
+      r.residual_m =
+          pseudorange_residual_m(m, los.norm(), fix.clock_m[clock_group(m.sat.system)], t.iono_m, t.tropo_m);
+    }
+    fix.sat_results.push_back(r);
+  }
 }
 
 }  // namespace urbantoll::gnss

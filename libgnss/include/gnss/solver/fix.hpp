@@ -10,6 +10,8 @@
 #include "gnss/frames/frames.hpp"
 #include "gnss/solver/wls.hpp"
 #include "gnss/time/gnss_time.hpp"
+#include "gnss/urban_trench/trench_stage.hpp"
+#include "gnss/urban_trench/visibility_mask.hpp"
 
 namespace urbantoll::gnss {
 
@@ -56,7 +58,14 @@ struct SatResult {
   double sigma_m = 0.0;
   double iono_m = 0.0, tropo_m = 0.0;
   bool used = false;
-  bool excluded = false;  // removed by RAIM / the consensus search
+  bool excluded = false;  // removed by RAIM / the consensus search, or dropped by the trench
+  // Urban Trench prediction at the prior position (trench_known: the epoch had a section).
+  bool trench_known = false;
+  SignalClass trench_class = SignalClass::Los;
+  int reflections = 0;
+  double extra_m = 0.0;       // predicted extra path
+  double correction_m = 0.0;  // subtracted from the range (0: uncorrected or dropped)
+  bool trench_dropped = false;
 };
 
 struct Fix {
@@ -80,6 +89,7 @@ struct Fix {
   double test_statistic = 0.0, test_threshold = 0.0;
   int iterations = 0;
   StaticVector<SatResult, kMaxSatsPerEpoch> sat_results;  // usable satellites, in input order
+  TrenchSummary trench;  // what the Urban Trench stage did (state Off without sections)
 
   bool has_position() const { return status != FixStatus::None && status != FixStatus::Rejected; }
 };

@@ -16,6 +16,8 @@
 #include "gnss/solver/measurement_builder.hpp"
 #include "gnss/solver/tracking_estimator.hpp"
 #include "gnss/solver/wls_fde_estimator.hpp"
+#include "gnss/urban_trench/street_section.hpp"
+#include "gnss/urban_trench/trench_stage.hpp"
 
 namespace urbantoll::gnss {
 
@@ -31,14 +33,17 @@ struct PipelineOptions {
   WlsFdeOptions fde;  // Spp/Raim, and the check of Robust's consensus set (exclude is set by the mode)
   ConsensusOptions consensus;  // Robust, and Track's single-epoch estimator
   TrackingEstimatorOptions tracking;
+  TrenchOptions trench;  // used when a call's context gives street sections
 
   /// Empty when every option is usable; otherwise a readable message naming the bad option.
   std::string validate() const;
 };
 
-/// What a call may need besides the epoch; valid for the call only. (Next: the map context.)
+/// What a call may need besides the epoch; valid for the call only.
 struct SolveContext {
   const NavStore* nav = nullptr;  // ephemeris snapshot; null for pre-positioned input (smartLoc)
+  /// Urban Trench street sections (docs/urban-trench.md); null = no trench stage.
+  const StreetSectionSource* sections = nullptr;
 };
 
 /// The estimator of `options.mode`, with its single-epoch estimator for Track.
@@ -68,6 +73,11 @@ class PositioningPipeline {
 
  private:
   Fix rejected(const ObsEpoch& epoch, EpochOrder::Verdict verdict) const;
+  /// Where the trench looks the section up: the previous fix while fresh, else an all-satellite
+  /// solution of this epoch; zero when there is neither.
+  Eigen::Vector3d trench_prior(const MeasurementSet& ms, const GpsTime& time, double doy) const;
+  void annotate_trench(const MeasurementSet& ms, const GpsTime& time, double doy, Fix& fix) const;
+  void remember_fix(const Fix& fix);
 
   PipelineOptions options_;
   std::shared_ptr<const IntegrityThresholds> thresholds_;
@@ -77,6 +87,14 @@ class PositioningPipeline {
   BuildCounters counters_;
   WlsOptions epoch_wls_;  // this epoch's model: options_.wls + adapted C/N0 reference + Klobuchar
   Eigen::Vector3d seed_m_{0, 0, 0};
+  TrenchStage trench_;
+  MeasurementSet trench_ms_;  // the set the trench leaves for the estimator
+  // The previous fix, as the trench's prior and heading.
+  bool have_last_fix_ = false;
+  Eigen::Vector3d last_fix_m_{0, 0, 0};
+  GpsTime last_fix_time_;
+  Eigen::Vector2d velocity_en_mps_{0, 0};  // smoothed east/north velocity
+  bool have_velocity_ = false;
 };
 
 }  // namespace urbantoll::gnss
