@@ -21,6 +21,7 @@
 #include "sim/output/scenario_json.hpp"
 #include "sim/raytrace/ray_tracer.hpp"
 #include "sim/scene/scene.hpp"
+#include "sim/scene/true_sections.hpp"
 #include "sim/simulator/simulator.hpp"
 #include "sim/simulator/sky_check.hpp"
 #include "tolling/map/osm_import.hpp"
@@ -178,8 +179,9 @@ int run_sim(const SimArgs& a) {
   std::optional<gnss::Geodetic> origin;
   if (!a.origin.empty()) origin = parse_origin(a.origin);
   map::CityMap city;
+  sim::SceneStreets streets;  // a scene's street data, for its true sections
   if (!a.scene.empty()) {
-    city = sim::make_scene(a.scene, origin ? &*origin : nullptr, a.seed);
+    city = sim::make_scene(a.scene, origin ? &*origin : nullptr, a.seed, &streets);
   } else {
     map::OsmImportOptions oo;
     oo.origin = origin;
@@ -244,6 +246,8 @@ int run_sim(const SimArgs& a) {
   wo.interval_s = 1.0 / a.rate_hz;
   wo.leap_seconds =
       nav.store.leap_seconds >= 0 ? nav.store.leap_seconds : gnss::leap_seconds_at_gps(so.start);
+  // The true street sections: only a scene knows them (an OSM city's are unknown).
+  if (!a.scene.empty()) wo.sections = sim::true_sections(city, streets, so.traffic);
   wo.comments = {
       "simulated by urbantoll sim (docs/sim.md)",
       (a.scene.empty() ? "city " + std::filesystem::path(a.city).filename().string() : "scene " + a.scene),

@@ -1,18 +1,18 @@
 // OpenStreetMap import with libosmium: drivable ways -> road segments sharing junction nodes,
 // buildings (closed ways, multipolygons via the area assembler) -> GEOS-cleaned ENU footprints.
+// Ids of either sign (editors' new objects are negative), in any order.
 #include "tolling/map/osm_import.hpp"
 
 // libosmium's inline builders trip GCC's middle-end string warnings (false positives).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wstringop-overread"
 #include <osmium/area/assembler.hpp>
-#include <osmium/area/multipolygon_manager.hpp>
 #include <osmium/handler.hpp>
 #include <osmium/handler/node_locations_for_ways.hpp>
 #include <osmium/index/map/flex_mem.hpp>
 #include <osmium/io/any_input.hpp>
 #include <osmium/relations/manager_util.hpp>
-#include <osmium/tags/tags_filter.hpp>
+#include <osmium/relations/relations_manager.hpp>
 #include <osmium/visitor.hpp>
 #pragma GCC diagnostic pop
 
@@ -96,6 +96,7 @@ struct PendingWay {
 struct PendingBuilding {
   std::int64_t id = 0;
   std::vector<std::vector<LonLat>> outers;
+  int rings_missing_nodes = 0;  // outer rings left out for a node without location
   double height_m = 0.0;
   HeightSource source = HeightSource::CityDefault;
 };
@@ -116,6 +117,94 @@ bool is_building(const osmium::TagList& tags) {
   const char* b = tags.get_value_by_key("building");
   return b != nullptr && std::string_view{b} != "no";
 }
+
+bool is_building_multipolygon(const osmium::TagList& tags) {
+  const char* type = tags.get_value_by_key("type");
+  return type != nullptr && std::string_view{type} == "multipolygon" && is_building(tags);
+}
+
+using LocationIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+
+/// Node locations attached to ways, for ids of both signs. libosmium stores negative ids in a
+/// second index whose default is a dummy that drops them: with it, every new node of an editor's
+/// file went missing, so its new ways had no segment ("the map has no road segment"). Deleted
+/// nodes (visible=false) give no location. Errors are ignored: a missing node leaves an invalid
+/// location, handled (and counted) per object.
+class NodeLocations : public osmium::handler::Handler {
+ public:
+  NodeLocations() : locations_(positive_, negative_) { locations_.ignore_errors(); }
+  void node(const osmium::Node& n) {
+    if (n.visible()) locations_.node(n);
+  }
+  void way(osmium::Way& w) { locations_.way(w); }
+
+ private:
+  LocationIndex positive_, negative_;
+  osmium::handler::NodeLocationsForWays<LocationIndex, LocationIndex> locations_;
+};
+
+/// Assembles building multipolygon relations. Like libosmium's MultipolygonManager, except:
+/// (1) no input order check. Files written by editors or by hand need not follow libosmium's
+/// order (negative ids by absolute value, then positive): one sorted by signed id (-3 before -2)
+/// is refused by the check ("Way IDs out of order"). The check is not needed for correctness: the members
+/// database is sorted after pass 1 and searched by id. The uniqueness it also enforced is checked by
+/// IdRegister. (2) Only type=multipolygon with a building tag (not type=boundary), the same test
+/// as Collector's count, so that dropped_assembly_failed is exact. (3) No areas from closed ways:
+/// Collector reads building ways itself.
+class BuildingAreaManager
+    : public osmium::relations::RelationsManager<BuildingAreaManager, false, true, false, false> {
+ public:
+  explicit BuildingAreaManager(const osmium::area::Assembler::config_type& config) : config_(config) {}
+
+  bool new_relation(const osmium::Relation& r) const {
+    if (!r.visible() || !is_building_multipolygon(r.tags())) return false;
+    return std::any_of(r.members().cbegin(), r.members().cend(),
+                       [](const osmium::RelationMember& m) { return m.type() == osmium::item_type::way; });
+  }
+
+  void complete_relation(const osmium::Relation& relation) {
+    std::vector<const osmium::Way*> ways;
+    ways.reserve(relation.members().size());
+    for (const auto& member : relation.members()) {
+      if (member.ref() != 0) ways.push_back(this->get_member_way(member.ref()));  // 0: not a way
+    }
+    try {
+      osmium::area::Assembler assembler{config_};
+      assembler(relation, ways, this->buffer());
+    } catch (const osmium::invalid_location&) {
+      // A member node without location: no area, counted in dropped_assembly_failed.
+    }
+  }
+
+ private:
+  osmium::area::Assembler::config_type config_;
+};
+
+/// The ids seen per object type, to refuse a file giving one id twice (a history or change file:
+/// the relations manager requires unique ids, and a node given twice would have two locations).
+/// libosmium's order check used to catch this as a side effect; ids are now accepted in any order.
+class IdRegister {
+ public:
+  void add(osmium::item_type type, std::int64_t id) { ids_[slot(type)].push_back(id); }
+  /// Throws std::runtime_error naming the first duplicate.
+  void check() {
+    constexpr std::array<const char*, 3> kNames{"node", "way", "relation"};
+    for (std::size_t t = 0; t < ids_.size(); ++t) {
+      auto& v = ids_[t];
+      std::sort(v.begin(), v.end());
+      if (const auto it = std::adjacent_find(v.begin(), v.end()); it != v.end()) {
+        throw std::runtime_error(std::string(kNames[t]) + " id " + std::to_string(*it) +
+                                 " appears twice (a history or change file?)");
+      }
+    }
+  }
+
+ private:
+  static std::size_t slot(osmium::item_type type) {
+    return type == osmium::item_type::node ? 0 : type == osmium::item_type::way ? 1 : 2;
+  }
+  std::array<std::vector<std::int64_t>, 3> ids_;
+};
 
 /// Height from height, else (building:levels [+ roof:levels]) x storey height, else the default.
 void set_height(const osmium::TagList& tags, const OsmImportOptions& options, ImportReport& report,
@@ -147,10 +236,20 @@ class Collector : public osmium::handler::Handler {
   Collector(const OsmImportOptions& options, ImportReport& report) : options_(options), report_(report) {}
 
   void node(const osmium::Node& n) {
+    ids_.add(osmium::item_type::node, n.id());
+    if (!n.visible()) {
+      ++report_.deleted_skipped;
+      return;
+    }
     if (n.location().valid()) bounds_.add(n.location());
   }
 
   void way(const osmium::Way& w) {
+    ids_.add(osmium::item_type::way, w.id());
+    if (!w.visible()) {
+      ++report_.deleted_skipped;
+      return;
+    }
     const auto& tags = w.tags();
     if (options_.import_buildings && is_building(tags)) {
       ++report_.buildings_read;
@@ -218,8 +317,13 @@ class Collector : public osmium::handler::Handler {
   }
 
   void relation(const osmium::Relation& r) {
+    ids_.add(osmium::item_type::relation, r.id());
+    if (!r.visible()) {
+      ++report_.deleted_skipped;
+      return;
+    }
     if (!options_.import_buildings) return;
-    if (tag(r.tags(), "type") == "multipolygon" && is_building(r.tags())) {
+    if (is_building_multipolygon(r.tags())) {
       ++report_.buildings_read;
       ++relations_;
     }
@@ -229,6 +333,7 @@ class Collector : public osmium::handler::Handler {
   std::vector<PendingWay>& ways() { return ways_; }
   std::vector<PendingBuilding>& buildings() { return buildings_; }
   std::int64_t relations() const { return relations_; }
+  IdRegister& ids() { return ids_; }
 
  private:
   // Closed building ways are read directly (not through the area assembler, which rejects
@@ -260,6 +365,7 @@ class Collector : public osmium::handler::Handler {
   std::vector<PendingWay> ways_;
   std::vector<PendingBuilding> buildings_;
   std::int64_t relations_ = 0;  // building multipolygon relations read
+  IdRegister ids_;
 };
 
 class AreaCollector : public osmium::handler::Handler {
@@ -280,7 +386,11 @@ class AreaCollector : public osmium::handler::Handler {
         }
         ring.push_back({nr.location().lon(), nr.location().lat()});
       }
-      if (valid) b.outers.push_back(std::move(ring));
+      if (valid) {
+        b.outers.push_back(std::move(ring));
+      } else {
+        ++b.rings_missing_nodes;
+      }
       for (const auto& inner : a.inner_rings(outer)) {
         (void)inner;
         ++report_.inner_rings_ignored;
@@ -370,6 +480,7 @@ void build_buildings(const std::vector<PendingBuilding>& pending, const EnuConve
   const FootprintCleaner cleaner(options.min_footprint_area_m2);
   for (const auto& p : pending) {
     bool any = false, repaired = false, degenerate = false;
+    std::int64_t rings_dropped = p.rings_missing_nodes;
     for (const auto& outer : p.outers) {
       std::vector<Eigen::Vector2d> ring;
       ring.reserve(outer.size());
@@ -377,6 +488,7 @@ void build_buildings(const std::vector<PendingBuilding>& pending, const EnuConve
       auto cleaned = cleaner.clean(ring);
       if (cleaned.status == FootprintStatus::Repaired) repaired = true;
       if (cleaned.status == FootprintStatus::Degenerate) degenerate = true;
+      if (cleaned.polygons.empty()) ++rings_dropped;
       for (auto& poly : cleaned.polygons) {
         Building b;
         b.id = p.id;
@@ -389,6 +501,7 @@ void build_buildings(const std::vector<PendingBuilding>& pending, const EnuConve
     }
     if (any) {
       ++report.buildings_kept;
+      report.outer_rings_dropped += rings_dropped;
       if (repaired) ++report.buildings_repaired;
       switch (p.source) {
         case HeightSource::TagHeight:
@@ -414,17 +527,19 @@ void build_buildings(const std::vector<PendingBuilding>& pending, const EnuConve
 
 std::string ImportReport::to_string() const {
   std::ostringstream o;
-  o << "highway ways read " << highway_ways_read << ", kept " << ways_kept << " (not drivable "
-    << ways_not_drivable << ", area " << ways_area << ", no access " << ways_no_access
-    << ", with missing nodes " << ways_missing_nodes << ", without segment " << ways_without_segment
-    << "); segments " << segments << " (skipped for missing nodes " << segments_skipped_missing_nodes
-    << "), road nodes " << road_nodes << ", junctions " << junctions << "; buildings read " << buildings_read
-    << ", kept " << buildings_kept << " (" << footprints << " footprints), repaired " << buildings_repaired
-    << ", dropped: not closed " << dropped_not_closed << ", missing nodes " << dropped_missing_nodes
-    << ", missing members " << dropped_missing_members << ", assembly failed " << dropped_assembly_failed
-    << ", degenerate " << dropped_degenerate << ", invalid " << dropped_invalid << "; inner rings ignored "
-    << inner_rings_ignored << "; heights from tag " << height_from_tag << ", levels " << height_from_levels
-    << ", default " << height_from_default << ", unparsed tags " << height_tags_unparsed;
+  o << "deleted objects skipped " << deleted_skipped << "; highway ways read " << highway_ways_read
+    << ", kept " << ways_kept << " (not drivable " << ways_not_drivable << ", area " << ways_area
+    << ", no access " << ways_no_access << ", with missing nodes " << ways_missing_nodes
+    << ", without segment " << ways_without_segment << "); segments " << segments
+    << " (skipped for missing nodes " << segments_skipped_missing_nodes << "), road nodes " << road_nodes
+    << ", junctions " << junctions << "; buildings read " << buildings_read << ", kept " << buildings_kept
+    << " (" << footprints << " footprints), repaired " << buildings_repaired << ", dropped: not closed "
+    << dropped_not_closed << ", missing nodes " << dropped_missing_nodes << ", missing members "
+    << dropped_missing_members << ", assembly failed " << dropped_assembly_failed << ", degenerate "
+    << dropped_degenerate << ", invalid " << dropped_invalid << "; inner rings ignored "
+    << inner_rings_ignored << ", outer rings dropped " << outer_rings_dropped << "; heights from tag "
+    << height_from_tag << ", levels " << height_from_levels << ", default " << height_from_default
+    << ", unparsed tags " << height_tags_unparsed;
   return o.str();
 }
 
@@ -441,16 +556,10 @@ CityMap load_osm(const std::string& path, const OsmImportOptions& options, Impor
     const osmium::io::File file{path};
     osmium::area::Assembler::config_type assembler_config;
     assembler_config.create_empty_areas = false;
-    osmium::TagsFilter filter{false};
-    filter.add_rule(false, osmium::TagMatcher{"building", "no"});
-    filter.add_rule(true, osmium::TagMatcher{"building"});
-    osmium::area::MultipolygonManager<osmium::area::Assembler> mp_manager{assembler_config, filter};
+    BuildingAreaManager mp_manager{assembler_config};
     if (options.import_buildings) osmium::relations::read_relations(file, mp_manager);
 
-    using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
-    Index index;
-    osmium::handler::NodeLocationsForWays<Index> locations{index};
-    locations.ignore_errors();  // missing nodes leave invalid locations, handled per object
+    NodeLocations locations;
 
     osmium::io::Reader reader{file, osmium::osm_entity_bits::nwr};
     if (options.import_buildings) {
@@ -461,9 +570,9 @@ CityMap load_osm(const std::string& path, const OsmImportOptions& options, Impor
       osmium::apply(reader, locations, collector);
     }
     reader.close();
-    mp_manager.for_each_incomplete_relation([&](const osmium::relations::RelationHandle& handle) {
-      if (is_building(handle->tags())) ++report.dropped_missing_members;
-    });
+    mp_manager.for_each_incomplete_relation(
+        [&](const osmium::relations::RelationHandle&) { ++report.dropped_missing_members; });
+    collector.ids().check();
   } catch (const std::exception& e) {
     throw std::runtime_error(where + e.what());
   }

@@ -109,6 +109,8 @@ void RunWriter::finish() {
   append(labels_, true);
   map::write_roads_geojson(*map_, (options_.dir / "roads.geojson").string());
   map::write_buildings_geojson(*map_, (options_.dir / "buildings.geojson").string());
+  if (options_.sections)
+    trench::write_sections_geojson(*options_.sections, (options_.dir / "sections.geojson").string());
   finished_ = true;
 }
 

@@ -1,17 +1,20 @@
 // Files of one simulator run: <vehicle>.obs (RINEX 3.03), truth.csv and <vehicle>.truth.csv,
-// labels.csv, roads/buildings GeoJSON, written from the Simulator's epochs (nothing simulated here).
+// labels.csv, roads/buildings GeoJSON (and a scene's true street sections), written from the
+// Simulator's epochs (nothing simulated here).
 #pragma once
 
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gnss/rinex/obs_writer.hpp"
 #include "sim/simulator/simulator.hpp"
 #include "tolling/map/city_map.hpp"
+#include "tolling/trench/street_sections.hpp"
 
 namespace urbantoll::sim {
 
@@ -22,7 +25,8 @@ struct RunWriterOptions {
   std::map<int, int> glonass_slot_frequency;
   double interval_s = 1.0;
   int leap_seconds = -1;
-  std::vector<std::string> comments;  // RINEX header comments (scene, seed, ...)
+  std::vector<std::string> comments;           // RINEX header comments (scene, seed, ...)
+  std::optional<trench::SectionSet> sections;  // written to sections.geojson (a scene's true sections)
 };
 
 /// Buffers every file in memory and appends to disk in large blocks (thousands of vehicles do
@@ -37,7 +41,8 @@ class RunWriter {
 
   /// One epoch of every vehicle (as produced by Simulator::next).
   void write(const std::vector<VehicleEpoch>& epochs);
-  /// Writes what is buffered, the headers of empty observation files and the map GeoJSON.
+  /// Writes what is buffered, the headers of empty observation files, the map GeoJSON and the
+  /// sections GeoJSON when options.sections holds a set.
   void finish();
 
   /// Counts for the summary line.

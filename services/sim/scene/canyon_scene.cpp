@@ -22,7 +22,7 @@ constexpr double kMinBuildingM = 2.0;  // a last block shorter than this is left
 gnss::Geodetic default_scene_origin() { return {48.8566 * kDegToRad, 2.3522 * kDegToRad, 80.0}; }
 
 map::CityMap make_canyon_scene(const std::vector<double>& p, const gnss::Geodetic* origin,
-                               std::uint64_t /*seed*/) {
+                               std::uint64_t /*seed*/, SceneStreets* streets) {
   const std::string name = "canyon";
   if (p.size() < 3) scene_error(name, "needs at least W,H,L (e.g. canyon:20,30,400)");
   const double width_m = p[0], height_m = p[1], length_m = p[2];
@@ -70,6 +70,7 @@ map::CityMap make_canyon_scene(const std::vector<double>& p, const gnss::Geodeti
     m.buildings.push_back(rectangle_building(id++, u, -half - depth_m, u1, -half, height_m, az));
   }
   map::build_segments_at_node(m);
+  if (streets != nullptr) streets->facade_width_m.assign(m.segments.size(), width_m);
   return m;
 }
 

@@ -9,7 +9,8 @@
 
 namespace urbantoll::sim {
 
-map::CityMap make_grid_scene(const std::vector<double>& p, const gnss::Geodetic* origin, std::uint64_t seed) {
+map::CityMap make_grid_scene(const std::vector<double>& p, const gnss::Geodetic* origin, std::uint64_t seed,
+                             SceneStreets* streets) {
   const std::string name = "grid";
   const double nx = p.size() > 0 ? p[0] : 4.0;
   const double ny = p.size() > 1 ? p[1] : 4.0;
@@ -43,7 +44,7 @@ map::CityMap make_grid_scene(const std::vector<double>& p, const gnss::Geodetic*
   layout.style.depth_max_m = std::min(18.0, 0.35 * block_m);
   layout.style.height_min_m = height_m - spread_m;
   layout.style.height_max_m = height_m + spread_m;
-  return build_street_layout(layout, origin != nullptr ? *origin : default_scene_origin(), seed);
+  return build_street_layout(layout, origin != nullptr ? *origin : default_scene_origin(), seed, streets);
 }
 
 }  // namespace urbantoll::sim

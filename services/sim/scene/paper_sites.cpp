@@ -99,7 +99,7 @@ std::vector<std::string> paper_site_names() {
 }
 
 bool make_paper_site(const std::string& name, const gnss::Geodetic* origin, std::uint64_t seed,
-                     map::CityMap& out) {
+                     map::CityMap& out, SceneStreets* streets) {
   // Approximate coordinates of each district; ellipsoidal heights = altitude + geoid (~44-50 m).
   const Site sites[] = {
       {"nantes", nantes, site(47.2336, -1.5780, 70.0)},
@@ -109,7 +109,7 @@ bool make_paper_site(const std::string& name, const gnss::Geodetic* origin, std:
   };
   for (const auto& s : sites) {
     if (name == s.name) {
-      out = build_street_layout(s.layout(), origin != nullptr ? *origin : s.origin, seed);
+      out = build_street_layout(s.layout(), origin != nullptr ? *origin : s.origin, seed, streets);
       return true;
     }
   }

@@ -82,6 +82,8 @@ class LayoutBuilder {
     }
   }
 
+  const std::vector<double>& facade_widths() const { return facade_widths_; }
+
  private:
   Eigen::Vector2d en(double along, double across, bool horizontal) const {
     return horizontal ? layout_to_en(along, across, az_) : layout_to_en(across, along, az_);
@@ -136,6 +138,7 @@ class LayoutBuilder {
         seg.highway = "scene";
         seg.name = s.name;
         m.segments.push_back(std::move(seg));
+        facade_widths_.push_back(s.width_m);
         prev = to;
         ++k;
       }
@@ -180,6 +183,7 @@ class LayoutBuilder {
 
   const StreetLayout& layout_;
   double az_;
+  std::vector<double> facade_widths_;  // per segment, in map order
   SceneRng rng_;
   std::map<std::pair<int, int>, std::uint32_t> junctions_;  // (v index, h index) -> node
   std::array<double, 4> bounds_{};
@@ -226,8 +230,8 @@ int lanes_for(double carriageway_m) {
   return std::max(1, static_cast<int>(std::floor(carriageway_m / 3.25)));
 }
 
-map::CityMap build_street_layout(const StreetLayout& layout, const gnss::Geodetic& origin,
-                                 std::uint64_t seed) {
+map::CityMap build_street_layout(const StreetLayout& layout, const gnss::Geodetic& origin, std::uint64_t seed,
+                                 SceneStreets* streets) {
   check_streets(layout.h_streets, "h");
   check_streets(layout.v_streets, "v");
   if (!(layout.max_segment_m > 1.0))
@@ -237,6 +241,7 @@ map::CityMap build_street_layout(const StreetLayout& layout, const gnss::Geodeti
   LayoutBuilder builder(layout, seed);
   builder.roads(m);
   builder.buildings(m);
+  if (streets != nullptr) streets->facade_width_m = builder.facade_widths();
   return m;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gnss/frames/frames.hpp"
+#include "sim/scene/scene.hpp"
 #include "tolling/map/city_map.hpp"
 
 namespace urbantoll::sim {
@@ -50,9 +51,10 @@ double carriageway_width_m(double facade_width_m);
 /// Lanes of 3.25 m that fit the carriageway (at least 1).
 int lanes_for(double carriageway_m);
 
-/// Roads (junctions shared, segments_at_node filled) and buildings of a layout.
+/// Roads (junctions shared, segments_at_node filled) and buildings of a layout; `streets`, when
+/// not null, receives each segment's facade width (its street's width_m).
 /// Throws std::invalid_argument when streets overlap or a width is not positive.
-map::CityMap build_street_layout(const StreetLayout& layout, const gnss::Geodetic& origin,
-                                 std::uint64_t seed);
+map::CityMap build_street_layout(const StreetLayout& layout, const gnss::Geodetic& origin, std::uint64_t seed,
+                                 SceneStreets* streets = nullptr);
 
 }  // namespace urbantoll::sim

@@ -26,8 +26,11 @@ struct OsmImportOptions {
   bool import_buildings = true;
 };
 
-/// What the import read, kept and dropped (and why).
+/// What the import read, kept and dropped (and why). Every object the import leaves out is counted
+/// in exactly one "dropped"/"skipped" counter (docs/map-import.md).
 struct ImportReport {
+  // any object
+  std::int64_t deleted_skipped = 0;  // nodes, ways, relations marked visible=false (deleted)
   // roads
   std::int64_t highway_ways_read = 0;     // ways with any highway tag
   std::int64_t ways_kept = 0;             // drivable ways that produced at least one segment
@@ -52,6 +55,8 @@ struct ImportReport {
   std::int64_t dropped_degenerate = 0;       // < 3 distinct vertices or area below the minimum
   std::int64_t dropped_invalid = 0;          // GEOS could not make a valid polygon
   std::int64_t inner_rings_ignored = 0;      // courtyards are filled (Building has no holes)
+  std::int64_t outer_rings_dropped = 0;      // outer rings left out of a kept building (a node without
+                                             // location, degenerate or invalid); its other rings kept
   std::int64_t height_from_tag = 0, height_from_levels = 0, height_from_default = 0;
   std::int64_t height_tags_unparsed = 0;  // height/levels tags present but not understood
 
@@ -59,8 +64,11 @@ struct ImportReport {
 };
 
 /// Reads an OSM file (XML .osm, or any format libosmium reads: .osm.pbf, .osm.bz2, .osm.gz).
-/// Throws std::runtime_error naming the file and the reason for unreadable or malformed input;
-/// single bad objects are skipped and counted in report.
+/// Ids may be negative (objects an editor has not uploaded yet: segment ids "-12:0") and the objects
+/// of a type may come in any id order (editors do not sort like libosmium). Throws
+/// std::runtime_error naming the file and the reason for unreadable or malformed input (also an id
+/// given twice for one type: a history or change file); single bad objects are skipped and counted
+/// in report.
 CityMap load_osm(const std::string& path, const OsmImportOptions& options = {},
                  ImportReport* report = nullptr);
 
