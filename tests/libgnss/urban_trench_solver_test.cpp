@@ -53,7 +53,8 @@ MeasurementSet trench_ranges(const StreetSection& s, int* nlos = nullptr) {
     m.sat_position_m = test::satellite_at(hong_kong(), sat.az_deg, sat.el_deg);
     m.range_m = (m.sat_position_m - hong_kong().rx).norm() + kClock_m + p.extra_m;
     m.carrier_freq_hz = kFreqL1_hz;
-    m.cn0_dbhz = 45.0;
+    // A patch antenna's LOS law, and 7 dB lost per reflection (as the simulator draws them).
+    m.cn0_dbhz = 32.0 + 15.0 * std::sin(sat.el_deg * kDegToRad) - 7.0 * p.reflections;
     m.sat_in_reception_frame = true;
     m.atmosphere_corrected = true;
     ms.push_back(m);
@@ -162,20 +163,20 @@ TEST(UrbanTrenchSolver, MixedFillBringsInOneReflectionAndHighElevationFirst) {
   NlosCorrectionOptions o;
   o.fill = MixedFill::UntilSolvable;
   MeasurementSet out;
-  apply_nlos_policy(o, s, 0.5, in, sats, out);
+  apply_nlos_policy(o, s, 0.5, SignalLevels{}, in, sats, out);
   ASSERT_EQ(out.size(), 4u);  // 3 LOS + the highest one-reflection satellite: 4 unknowns
   EXPECT_EQ(out[3].sat.prn, 6);
   EXPECT_DOUBLE_EQ(out[3].range_m, 2e7 - 10.0);
   EXPECT_GT(out[3].prior_variance_m2, o.correction_sigma_m * o.correction_sigma_m - 1e-9);
   o.fill = MixedFill::All;
-  apply_nlos_policy(o, s, 0.5, in, sats, out);
+  apply_nlos_policy(o, s, 0.5, SignalLevels{}, in, sats, out);
   EXPECT_EQ(out.size(), 7u);
   o.max_reflections = 2;
-  apply_nlos_policy(o, s, 0.5, in, sats, out);
+  apply_nlos_policy(o, s, 0.5, SignalLevels{}, in, sats, out);
   EXPECT_EQ(out.size(), 6u);
   EXPECT_TRUE(sats[6].dropped);
   o.policy = NlosPolicy::Exclude;
-  apply_nlos_policy(o, s, 0.5, in, sats, out);
+  apply_nlos_policy(o, s, 0.5, SignalLevels{}, in, sats, out);
   EXPECT_EQ(out.size(), 3u);
 }
 
@@ -195,6 +196,29 @@ TEST(UrbanTrenchSolver, LateralHypothesesFindTheLane) {
   EXPECT_EQ(f7.trench.hypotheses, 7);
   EXPECT_NEAR(f7.trench.lateral_p, 0.25, 0.051);
   EXPECT_LT(error_m(f7), error_m(f1));
+}
+
+TEST(UrbanTrenchSolver, AnNlosPredictionAsStrongAsLosIsDisputedAndLeftUncorrected) {
+  const StreetSection s = street(30.0);
+  MeasurementSet ms = trench_ranges(s);
+  const FixedSection source(s);
+  PositioningPipeline p(options(SolveMode::Spp, NlosPolicy::Correct));
+  Fix f = p.solve_measurements(ms, kT0, 100.0, SolveContext{nullptr, &source});  // learns the LOS level
+  EXPECT_EQ(f.trench.disputed, 0);
+  // The same epoch again, one NLOS signal now at the LOS level (a gap in the wall): it is kept
+  // uncorrected instead of being moved by the path the wall would have made.
+  std::size_t k = 0;
+  for (const SatResult& r : f.sat_results)
+    if (r.trench_class == SignalClass::Nlos)
+      break;
+    else
+      ++k;
+  ASSERT_LT(k, ms.size());
+  const double el = f.sat_results[k].elevation_rad;
+  ms[k].cn0_dbhz = 32.0 + 15.0 * std::sin(el);
+  f = p.solve_measurements(ms, kT0 + 1.0, 100.0, SolveContext{nullptr, &source});
+  EXPECT_EQ(f.trench.disputed, 1);
+  EXPECT_EQ(f.sat_results[k].correction_m, 0.0);
 }
 
 TEST(UrbanTrenchSolver, OptionsAreValidated) {

@@ -25,12 +25,13 @@ Percentiles percentiles(std::vector<double> v) {
 AccuracyReport accuracy_report(const std::vector<ErrorSample>& samples) {
   AccuracyReport r;
   r.truth_epochs = static_cast<int>(samples.size());
-  std::vector<double> h, v, hv;
+  std::vector<double> h, v, hv, d3;
   for (const auto& s : samples) {
     if (!s.has_fix) continue;
     ++r.fixes;
     h.push_back(s.h_error_m);
     v.push_back(s.v_error_m);
+    d3.push_back(std::hypot(s.h_error_m, s.v_error_m));
     if (s.valid) {
       ++r.valid_fixes;
       hv.push_back(s.h_error_m);
@@ -48,6 +49,7 @@ AccuracyReport accuracy_report(const std::vector<ErrorSample>& samples) {
   }
   r.horizontal = percentiles(h);
   r.vertical = percentiles(v);
+  r.three_d = percentiles(d3);
   r.horizontal_valid = percentiles(hv);
   return r;
 }

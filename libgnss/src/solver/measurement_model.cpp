@@ -101,13 +101,14 @@ void model_atmosphere(const Measurement& m, const WlsOptions& o, const Atmospher
 }
 
 double pseudorange_variance_m2(const Measurement& m, const WlsOptions& o, double el, double iono_m) {
-  if (o.weighting == WeightModel::Rtklib) return rtklib_variance_m2(m, o, el, iono_m);
+  if (o.weighting == WeightModel::Rtklib && m.sigma_override_m <= 0.0)
+    return rtklib_variance_m2(m, o, el, iono_m);
   const double sin_el = std::max(std::sin(el), 0.05);  // floor: 3 degrees, below any usable mask
   double var = 0.0;
-  switch (o.weighting) {
+  switch (m.sigma_override_m > 0.0 ? WeightModel::Uniform : o.weighting) {
     case WeightModel::Rtklib:
     case WeightModel::Uniform:
-      var = o.sigma0_m * o.sigma0_m;
+      var = m.sigma_override_m > 0.0 ? m.sigma_override_m * m.sigma_override_m : o.sigma0_m * o.sigma0_m;
       break;
     case WeightModel::Elevation:
       var = 0.5 * o.sigma0_m * o.sigma0_m * (1.0 + 1.0 / sin_el);

@@ -177,6 +177,7 @@ void PositioningPipeline::annotate_trench(const MeasurementSet& ms, const GpsTim
       r.reflections = sats[i].prediction.reflections;
       r.extra_m = sats[i].prediction.extra_m;
       r.correction_m = sats[i].correction_m;
+      r.trench_disputed = sats[i].disputed;
       break;
     }
   }

@@ -44,6 +44,11 @@ std::string NlosCorrectionOptions::validate() const {
     return "trench correction_sigma_fraction must be in [0, 1]";
   if (!(class_margin_sigmas >= 0.0) || !std::isfinite(class_margin_sigmas))
     return "trench class_margin_sigmas must be >= 0";
+  if (!(cn0_los_margin_db >= 0.0) || !std::isfinite(cn0_los_margin_db))
+    return "trench cn0_los_margin_db must be >= 0";
+  if (!std::isfinite(cn0_elevation_slope_db)) return "trench cn0_elevation_slope_db must be finite";
+  if (!(corrected_sigma_at_ref_m > 0.0) || !std::isfinite(corrected_sigma_at_ref_m))
+    return "trench corrected_sigma_at_ref_m must be > 0";
   return {};
 }
 
@@ -114,6 +119,13 @@ void add_class_uncertainty(const NlosCorrectionOptions& o, const StreetSection& 
   sat.bias_bound_m = std::max(sat.bias_bound_m, error_m);
 }
 
+/// A predicted NLOS / blocked signal as strong as a direct one at its elevation.
+bool strong_as_los(const NlosCorrectionOptions& o, const SignalLevels& lv, double cn0_dbhz, double el_rad) {
+  if (o.cn0_los_margin_db <= 0.0 || !lv.los_law_known || cn0_dbhz <= 0.0) return false;
+  const double los_dbhz = lv.los_offset_dbhz + o.cn0_elevation_slope_db * std::sin(el_rad);
+  return cn0_dbhz >= los_dbhz - o.cn0_los_margin_db;
+}
+
 void correct_one(const NlosCorrectionOptions& o, const StreetSection& s, double p, TrenchSat& sat) {
   const CrossGeometry g = cross_geometry(s, p, sat);
   const int k = sat.prediction.reflections;
@@ -136,7 +148,8 @@ bool brought_in_before(const TrenchSat& a, const TrenchSat& b) {
 }  // namespace
 
 void apply_nlos_policy(const NlosCorrectionOptions& o, const StreetSection& section, double lateral_p,
-                       const MeasurementSet& in, TrenchSats& sats, MeasurementSet& out) {
+                       const SignalLevels& levels, const MeasurementSet& in, TrenchSats& sats,
+                       MeasurementSet& out) {
   out.clear();
   const int n = static_cast<int>(in.size());
   std::array<int, kMaxSatsPerEpoch> order{};
@@ -146,7 +159,8 @@ void apply_nlos_policy(const NlosCorrectionOptions& o, const StreetSection& sect
     s.dropped = false;
     s.correction_m = s.added_variance_m2 = s.bias_bound_m = 0.0;
     const SignalClass c = s.prediction.signal_class;
-    if (o.policy == NlosPolicy::Keep || c == SignalClass::Los) continue;
+    s.disputed = c != SignalClass::Los && strong_as_los(o, levels, in[i].cn0_dbhz, s.elevation_rad);
+    if (o.policy == NlosPolicy::Keep || c == SignalClass::Los || s.disputed) continue;
     s.dropped = true;  // until Correct brings it in
     if (o.policy == NlosPolicy::Correct && c == SignalClass::Nlos &&
         s.prediction.reflections <= o.max_reflections)
@@ -179,6 +193,12 @@ void apply_nlos_policy(const NlosCorrectionOptions& o, const StreetSection& sect
     Measurement m = in[i];
     m.range_m -= sats[i].correction_m;
     m.prior_variance_m2 += sats[i].added_variance_m2;
+    const bool corrected = sats[i].correction_m != 0.0;
+    const bool decided_los = o.trench_weights && o.policy != NlosPolicy::Keep && !sats[i].disputed &&
+                             sats[i].prediction.signal_class == SignalClass::Los;
+    if ((corrected || decided_los) && m.cn0_dbhz > 0.0)
+      m.sigma_override_m =
+          o.corrected_sigma_at_ref_m * std::pow(10.0, (levels.cn0_ref_dbhz - m.cn0_dbhz) / 20.0);
     out.push_back(m);
   }
 }

@@ -1,5 +1,7 @@
 #include "gnss/urban_trench/trench_stage.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -54,6 +56,7 @@ void count(const TrenchSats& sats, TrenchSummary& out) {
     out.nlos += t.prediction.signal_class == SignalClass::Nlos;
     out.blocked += t.prediction.signal_class == SignalClass::Blocked;
     out.dropped += t.dropped;
+    out.disputed += t.disputed;
     out.corrected += !t.dropped && t.correction_m != 0.0;
     if (!t.dropped) out.correction_m += t.correction_m;
   }
@@ -70,6 +73,22 @@ double TrenchStage::trial_cost(const MeasurementSet& set, const WlsOptions& wls,
   return sol.weighted_sse / dof;
 }
 
+/// The LOS C/N0 law's offset from this epoch's LOS predictions (median of C/N0 - slope sin el),
+/// smoothed over epochs: a receiver's and antenna's level differs by several dB, and changes slowly.
+void TrenchStage::update_los_law(const MeasurementSet& in) {
+  std::array<double, kMaxSatsPerEpoch> v{};
+  int n = 0;
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (sats_[i].prediction.signal_class == SignalClass::Los && !sats_[i].disputed && in[i].cn0_dbhz > 0.0)
+      v[n++] = in[i].cn0_dbhz - options_.correction.cn0_elevation_slope_db * std::sin(sats_[i].elevation_rad);
+  if (n < 2) return;  // one signal is no level
+  std::nth_element(v.begin(), v.begin() + n / 2, v.begin() + n);
+  const double median = v[n / 2];
+  // 0.2: a time constant of ~5 epochs, quick at start, steady against one epoch's multipath.
+  levels_.los_offset_dbhz = levels_.los_law_known ? 0.8 * levels_.los_offset_dbhz + 0.2 * median : median;
+  levels_.los_law_known = true;
+}
+
 TrenchSummary TrenchStage::apply(const MeasurementSet& in, const Eigen::Vector3d& prior_m,
                                  const Eigen::Vector2d* heading_en, const StreetSectionSource& sections,
                                  const WlsOptions& wls, double gps_tow_s, double day_of_year,
@@ -83,6 +102,7 @@ TrenchSummary TrenchStage::apply(const MeasurementSet& in, const Eigen::Vector3d
     return summary;
   }
   const StreetSection& sec = *match.section;
+  levels_.cn0_ref_dbhz = wls.cn0_ref_dbhz;
   // Step 1: every satellite's azimuth and elevation at the prior.
   const Geodetic g = ecef_to_geodetic(prior_m);
   for (const Measurement& m : in) {
@@ -101,7 +121,7 @@ TrenchSummary TrenchStage::apply(const MeasurementSet& in, const Eigen::Vector3d
       const double pj = sec.lateral_min_p + (j + 0.5) / n * (sec.lateral_max_p - sec.lateral_min_p);
       trial_sats_ = sats_;
       classify_satellites(sec, pj, trial_sats_);
-      apply_nlos_policy(options_.correction, sec, pj, in, trial_sats_, trial_);
+      apply_nlos_policy(options_.correction, sec, pj, levels_, in, trial_sats_, trial_);
       const double cost = trial_cost(trial_, wls, gps_tow_s, day_of_year, prior_m);
       if (cost < best) {
         best = cost;
@@ -112,7 +132,8 @@ TrenchSummary TrenchStage::apply(const MeasurementSet& in, const Eigen::Vector3d
   }
   // Step 3: classify at P and apply the policy.
   classify_satellites(sec, p, sats_);
-  apply_nlos_policy(options_.correction, sec, p, in, sats_, out);
+  apply_nlos_policy(options_.correction, sec, p, levels_, in, sats_, out);
+  update_los_law(in);
   summary.state = TrenchState::Applied;
   summary.section = sec.index;
   summary.lateral_p = p;

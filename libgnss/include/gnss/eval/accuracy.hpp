@@ -27,6 +27,7 @@ struct AccuracyReport {
   int fixes = 0;
   double availability_pct = 0.0;
   Percentiles horizontal, vertical;
+  Percentiles three_d;  // sqrt(h^2 + v^2): the Urban Trench paper's figure
   int valid_fixes = 0;
   double valid_pct = 0.0;  // share of truth epochs with an integrity-checked fix
   Percentiles horizontal_valid;

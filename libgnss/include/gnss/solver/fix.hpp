@@ -66,6 +66,7 @@ struct SatResult {
   double extra_m = 0.0;       // predicted extra path
   double correction_m = 0.0;  // subtracted from the range (0: uncorrected or dropped)
   bool trench_dropped = false;
+  bool trench_disputed = false;  // predicted NLOS/blocked, kept as LOS: its C/N0 is a direct signal's
 };
 
 struct Fix {

@@ -20,8 +20,11 @@ struct Measurement {
   double doppler_hz = 0.0;                  // 0 = unknown
   Eigen::Vector3d sat_velocity_mps{0, 0, 0};
   double sat_clock_drift_sps = 0.0;
-  double sat_accuracy_m = 0.0;          // broadcast URA/SISA
-  double prior_variance_m2 = 0.0;       // data-set-supplied variance (0 = none)
+  double sat_accuracy_m = 0.0;     // broadcast URA/SISA
+  double prior_variance_m2 = 0.0;  // data-set-supplied variance (0 = none)
+  /// > 0: replaces the weighting model's sigma (an upstream stage knows this range's error better:
+  /// the Urban Trench's corrected NLOS ranges); the prior and model variances still add.
+  double sigma_override_m = 0.0;
   bool atmosphere_corrected = false;    // true: do not apply ionosphere/troposphere models
   bool sat_in_reception_frame = false;  // true: position already rotated into the reception frame
 };

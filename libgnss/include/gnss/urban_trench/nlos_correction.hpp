@@ -42,6 +42,23 @@ struct NlosCorrectionOptions {
   /// W/H/P uncertainty) of the wall top is uncertain: its range gets the NLOS path's error as
   /// extra variance, weighted by the chance that it is in fact blocked.
   double class_margin_sigmas = 2.0;
+  /// A signal predicted NLOS or blocked whose C/N0 is within this of the line-of-sight law at its
+  /// elevation is disputed: kept as LOS and uncorrected (the trench's endless walls are not there
+  /// at junctions and gaps between buildings). One reflection costs 6-7 dB or more (brick, glass,
+  /// polarization) while LOS C/N0 scatters by 2-3 dB: 4 dB separates them. 0 = off.
+  double cn0_los_margin_db = 4.0;
+  /// Rise of the LOS C/N0 from the horizon to the zenith, per unit sin(el): a car roof patch
+  /// antenna's gain pattern (the simulator's default 15 dB, the Hong Kong u-blox 16 dB).
+  double cn0_elevation_slope_db = 15.0;
+  /// Sigma of a corrected range at the reference C/N0; it grows as 10^((ref - C/N0) / 20) like
+  /// the DLL's thermal noise (1/sqrt(C/N0)), not like the weighting law of uncorrected ranges,
+  /// which must also cover an unknown NLOS bias the correction has removed.
+  double corrected_sigma_at_ref_m = 1.5;
+  /// exclude / correct: the LOS predictions (not disputed, not near a wall top) get that law too.
+  /// The receiver's weighting law (exponential in C/N0) also covers the unknown NLOS bias of a
+  /// weak signal; where the trench has decided the class, that bias is gone or corrected, and
+  /// the law's sigmas (7 m at 45 dB-Hz) would blind RAIM to a wrong correction.
+  bool trench_weights = true;
 
   std::string validate() const;  // empty when usable
 };
@@ -54,16 +71,25 @@ struct TrenchSat {
   double added_variance_m2 = 0.0;  // added to the range's variance
   double bias_bound_m = 0.0;       // what the trench protection level allows this range
   bool dropped = false;            // not given to the estimator
+  bool disputed = false;           // predicted NLOS/blocked, but as strong as a direct signal
 };
 using TrenchSats = StaticVector<TrenchSat, kMaxSatsPerEpoch>;
 
 /// Classifies `sats` (azimuth/elevation filled in) against `section` at lateral position P.
 void classify_satellites(const StreetSection& section, double lateral_p, TrenchSats& sats);
 
+/// What the receiver's signals say this epoch, beside the geometry.
+struct SignalLevels {
+  bool los_law_known = false;
+  double los_offset_dbhz = 0.0;  // LOS C/N0 = offset + cn0_elevation_slope_db * sin(el)
+  double cn0_ref_dbhz = 40.0;    // the weighting's reference C/N0 (corrected ranges' sigma)
+};
+
 /// Applies the policy: fills `out` (the set the estimator sees) from `in`, corrected and weighted,
-/// and marks sats[i].dropped / correction_m / added_variance_m2 / bias_bound_m.
-/// `unknowns` = 3 + the receiver clocks the set needs (UntilSolvable's target).
+/// and marks sats[i].dropped / disputed / correction_m / added_variance_m2 / bias_bound_m.
+/// UntilSolvable stops at 3 + the receiver clocks of the set.
 void apply_nlos_policy(const NlosCorrectionOptions& o, const StreetSection& section, double lateral_p,
-                       const MeasurementSet& in, TrenchSats& sats, MeasurementSet& out);
+                       const SignalLevels& levels, const MeasurementSet& in, TrenchSats& sats,
+                       MeasurementSet& out);
 
 }  // namespace urbantoll::gnss

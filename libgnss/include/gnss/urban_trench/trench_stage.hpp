@@ -46,6 +46,7 @@ struct TrenchSummary {
   bool reversed = false;               // the vehicle drives the segment to -> from
   int los = 0, nlos = 0, blocked = 0;  // predictions
   int dropped = 0;                     // not given to the estimator
+  int disputed = 0;                    // predicted NLOS/blocked but as strong as LOS: kept as LOS
   int corrected = 0;
   double correction_m = 0.0;  // sum of the corrections applied
   int hypotheses = 0;         // lateral hypotheses solved
@@ -70,7 +71,10 @@ class TrenchStage {
   double trial_cost(const MeasurementSet& set, const WlsOptions& wls, double tow, double doy,
                     const Eigen::Vector3d& prior) const;
 
+  void update_los_law(const MeasurementSet& in);
+
   TrenchOptions options_;
+  SignalLevels levels_;
   TrenchSats sats_;
   TrenchSats trial_sats_;
   MeasurementSet trial_;
