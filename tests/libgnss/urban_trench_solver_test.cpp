@@ -73,6 +73,7 @@ PipelineOptions options(SolveMode mode, NlosPolicy policy) {
   o.wls.elevation_mask_rad = 5.0 * kDegToRad;
   o.cn0_reference.adaptive = false;
   o.trench.correction.policy = policy;
+  o.trench.correction.max_reflections = 3;  // these ranges follow the model exactly, to 3 reflections
   return o;
 }
 
@@ -161,6 +162,7 @@ TEST(UrbanTrenchSolver, MixedFillBringsInOneReflectionAndHighElevationFirst) {
     sats.push_back(t);
   }
   NlosCorrectionOptions o;
+  o.max_reflections = 3;
   o.fill = MixedFill::UntilSolvable;
   MeasurementSet out;
   apply_nlos_policy(o, s, 0.5, SignalLevels{}, in, sats, out);
@@ -169,9 +171,17 @@ TEST(UrbanTrenchSolver, MixedFillBringsInOneReflectionAndHighElevationFirst) {
   EXPECT_DOUBLE_EQ(out[3].range_m, 2e7 - 10.0);
   EXPECT_GT(out[3].prior_variance_m2, o.correction_sigma_m * o.correction_sigma_m - 1e-9);
   o.fill = MixedFill::All;
+  o.max_reflections = 3;
   apply_nlos_policy(o, s, 0.5, SignalLevels{}, in, sats, out);
   EXPECT_EQ(out.size(), 7u);
-  o.max_reflections = 2;
+  EXPECT_DOUBLE_EQ(out[6].range_m, 2e7 - 30.0);
+  o.max_reflections = 2;  // the 3-reflection range stays in as measured ...
+  apply_nlos_policy(o, s, 0.5, SignalLevels{}, in, sats, out);
+  EXPECT_EQ(out.size(), 7u);
+  EXPECT_TRUE(sats[6].as_measured);
+  EXPECT_DOUBLE_EQ(out[6].range_m, 2e7);
+  EXPECT_EQ(out[6].sigma_override_m, 0.0);
+  o.keep_uncorrectable = false;  // ... or is dropped
   apply_nlos_policy(o, s, 0.5, SignalLevels{}, in, sats, out);
   EXPECT_EQ(out.size(), 6u);
   EXPECT_TRUE(sats[6].dropped);

@@ -6,6 +6,7 @@
 #include "gnss/atmosphere/troposphere.hpp"
 #include "gnss/solver/measurement_model.hpp"
 #include "gnss/solver/wls.hpp"
+#include "gnss/urban_trench/trench_protection.hpp"
 
 namespace urbantoll::gnss {
 
@@ -122,7 +123,16 @@ Fix PositioningPipeline::solve_measurements(const MeasurementSet& ms, const GpsT
   if (e.seeds_next_epoch) seed_m_ = e.single_epoch.position_m;
   fix.mode = options_.mode;
   fix.trench = trench;
-  if (trench.state == TrenchState::Applied) annotate_trench(ms, time, doy, fix);
+  if (trench.state == TrenchState::Applied) {
+    annotate_trench(ms, time, doy, fix);
+    if (fix.has_position()) {
+      const TrenchProtection pl = trench_protection_level(
+          trench_ms_, trench_.sats(), trench.width_m, epoch_wls_, time.tow_s(), doy, fix.position_m,
+          thresholds_->horizontal_multiplier(), thresholds_->vertical_multiplier());
+      fix.trench.hpl_m = pl.hpl_m;
+      fix.trench.vpl_m = pl.vpl_m;
+    }
+  }
   remember_fix(fix);
   return fix;
 }

@@ -36,8 +36,8 @@ MixedFill mixed_fill_from_string(const std::string& s) {
 }
 
 std::string NlosCorrectionOptions::validate() const {
-  if (max_reflections < 1 || max_reflections > kMaxTrenchReflections)
-    return "trench max_reflections must be 1..3";
+  if (max_reflections < 0 || max_reflections > kMaxTrenchReflections)
+    return "trench max_reflections must be 0..3";
   if (!(correction_sigma_m > 0.0) || !std::isfinite(correction_sigma_m))
     return "trench correction_sigma_m must be > 0";
   if (!(correction_sigma_fraction >= 0.0) || correction_sigma_fraction > 1.0)
@@ -53,7 +53,11 @@ std::string NlosCorrectionOptions::validate() const {
 }
 
 void classify_satellites(const StreetSection& section, double lateral_p, TrenchSats& sats) {
-  for (TrenchSat& s : sats) s.prediction = predict_signal(section, lateral_p, s.azimuth_rad, s.elevation_rad);
+  for (TrenchSat& s : sats) {
+    s.prediction = predict_signal(section, lateral_p, s.azimuth_rad, s.elevation_rad);
+    s.sin_beta = std::sin(s.azimuth_rad - section.azimuth_rad);
+    s.cos_el = std::cos(s.elevation_rad);
+  }
 }
 
 namespace {
@@ -65,10 +69,10 @@ struct CrossGeometry {
 };
 
 CrossGeometry cross_geometry(const StreetSection& s, double p, const TrenchSat& sat) {
-  const double sb = std::sin(sat.azimuth_rad - s.azimuth_rad);
+  const double sb = sat.sin_beta;
   const bool left = sb < 0.0;
   const double near = (left ? p : 1.0 - p) * s.width_m;
-  return {std::abs(sb), std::cos(sat.elevation_rad) * std::abs(sb), near, s.width_m - near,
+  return {std::abs(sb), sat.cos_el * std::abs(sb), near, s.width_m - near,
           left ? s.height_left_m : s.height_right_m};
 }
 
@@ -156,7 +160,7 @@ void apply_nlos_policy(const NlosCorrectionOptions& o, const StreetSection& sect
   int candidates = 0;
   for (int i = 0; i < n; ++i) {
     TrenchSat& s = sats[i];
-    s.dropped = false;
+    s.dropped = s.as_measured = false;
     s.correction_m = s.added_variance_m2 = s.bias_bound_m = 0.0;
     const SignalClass c = s.prediction.signal_class;
     s.disputed = c != SignalClass::Los && strong_as_los(o, levels, in[i].cn0_dbhz, s.elevation_rad);
@@ -188,6 +192,12 @@ void apply_nlos_policy(const NlosCorrectionOptions& o, const StreetSection& sect
     groups |= 1u << clock_group(in[i].sat.system);
     ++count;
   }
+  if (o.policy == NlosPolicy::Correct && o.fill == MixedFill::All && o.keep_uncorrectable)
+    for (TrenchSat& s : sats)
+      if (s.dropped) {
+        s.dropped = false;
+        s.as_measured = true;
+      }
   for (int i = 0; i < n; ++i) {
     if (sats[i].dropped) continue;
     Measurement m = in[i];

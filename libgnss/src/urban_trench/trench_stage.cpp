@@ -6,7 +6,9 @@
 #include <limits>
 #include <stdexcept>
 
+#include "gnss/core/constants.hpp"
 #include "gnss/frames/frames.hpp"
+#include "gnss/solver/measurement_model.hpp"
 #include "gnss/solver/wls.hpp"
 
 namespace urbantoll::gnss {
@@ -48,6 +50,17 @@ double lateral_for_heading(const StreetSection& s, const Eigen::Vector2d* headin
     *reversed = heading_en->dot(along) < 0.0;
   }
   return *reversed ? s.lateral_min_p + s.lateral_max_p - s.lateral_p : s.lateral_p;
+}
+
+/// ECEF -> ENU at a position, with Bowring's one-step latitude (sub-millimetre at the ground: the
+/// up direction to 1e-9 rad), several times cheaper than the exact geodetic conversion.
+Eigen::Matrix3d local_rotation(const Eigen::Vector3d& x) {
+  const double a = kWgs84A_m, f = kWgs84F, b = a * (1.0 - f), e2 = f * (2.0 - f), ep2 = e2 / (1.0 - e2);
+  const double p = std::hypot(x.x(), x.y());
+  const double theta = std::atan2(x.z() * a, p * b);
+  const double st = std::sin(theta), ct = std::cos(theta);
+  const double lat = std::atan2(x.z() + ep2 * b * st * st * st, p - e2 * a * ct * ct * ct);
+  return ecef_to_enu_rotation(lat, std::atan2(x.y(), x.x()));
 }
 
 void count(const TrenchSats& sats, TrenchSummary& out) {
@@ -95,19 +108,18 @@ TrenchSummary TrenchStage::apply(const MeasurementSet& in, const Eigen::Vector3d
                                  MeasurementSet& out) {
   TrenchSummary summary;
   sats_.clear();
-  out = in;
   const SectionMatch match = sections.section_at(prior_m);
   if (!match.section) {
-    summary.state = TrenchState::NoSection;
+    summary.state = TrenchState::NoSection;  // the caller keeps its own set (out is untouched)
     return summary;
   }
   const StreetSection& sec = *match.section;
   levels_.cn0_ref_dbhz = wls.cn0_ref_dbhz;
   // Step 1: every satellite's azimuth and elevation at the prior.
-  const Geodetic g = ecef_to_geodetic(prior_m);
+  const Eigen::Matrix3d to_enu = local_rotation(prior_m);  // once per epoch
   for (const Measurement& m : in) {
     TrenchSat t;
-    const AzEl ae = azimuth_elevation(prior_m, g, m.sat_position_m);
+    const AzEl ae = azimuth_elevation(to_enu, (m.sat_position_m - prior_m).normalized());
     t.azimuth_rad = ae.azimuth_rad;
     t.elevation_rad = ae.elevation_rad;
     sats_.push_back(t);
@@ -137,6 +149,7 @@ TrenchSummary TrenchStage::apply(const MeasurementSet& in, const Eigen::Vector3d
   summary.state = TrenchState::Applied;
   summary.section = sec.index;
   summary.lateral_p = p;
+  summary.width_m = sec.width_m;
   count(sats_, summary);
   return summary;
 }

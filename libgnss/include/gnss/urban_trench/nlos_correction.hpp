@@ -31,7 +31,16 @@ MixedFill mixed_fill_from_string(const std::string& s);  // until-solvable|all
 struct NlosCorrectionOptions {
   NlosPolicy policy = NlosPolicy::Correct;
   MixedFill fill = MixedFill::All;
-  int max_reflections = kMaxTrenchReflections;  // corrected ranges of more reflections are dropped
+  /// NLOS ranges of more reflections are not corrected. On the simulated Grands Boulevards
+  /// (true sections, true position) the trench's extra path is right (within 5 m) for 19 in 20
+  /// 1-reflection predictions, 3 in 4 of 2-reflection and 1 in 15 of 3-reflection ones (a shorter
+  /// path off another building arrives); a wrong correction costs more than a right one gains
+  /// (docs/results/urban-trench.md: track + mixed 2.64 m with 1, 3.55 m with 2).
+  int max_reflections = 1;
+  /// correct, fill all: the NLOS ranges it does not correct (too many reflections, predicted
+  /// blocked yet tracked: the model is wrong there) stay in as measured, weighted by the receiver's
+  /// law as all-SV weights them; false: dropped (as the paper's mixed solver drops them).
+  bool keep_uncorrectable = true;
   /// Standard deviation of a corrected range beyond the geometry's: real walls are not the
   /// trench's ideal planes (balconies, recesses, gaps); 2 m is the order of the simulator's
   /// facade roughness plus the DLL's multipath on a reflected path.
@@ -67,11 +76,13 @@ struct NlosCorrectionOptions {
 struct TrenchSat {
   SignalPrediction prediction;
   double azimuth_rad = 0.0, elevation_rad = 0.0;
-  double correction_m = 0.0;       // subtracted from the range (Correct)
-  double added_variance_m2 = 0.0;  // added to the range's variance
-  double bias_bound_m = 0.0;       // what the trench protection level allows this range
-  bool dropped = false;            // not given to the estimator
-  bool disputed = false;           // predicted NLOS/blocked, but as strong as a direct signal
+  double sin_beta = 0.0, cos_el = 1.0;  // filled by classify_satellites (the policy reuses them)
+  double correction_m = 0.0;            // subtracted from the range (Correct)
+  double added_variance_m2 = 0.0;       // added to the range's variance
+  double bias_bound_m = 0.0;            // what the trench protection level allows this range
+  bool dropped = false;                 // not given to the estimator
+  bool disputed = false;                // predicted NLOS/blocked, but as strong as a direct signal
+  bool as_measured = false;             // NLOS/blocked kept uncorrected (keep_uncorrectable)
 };
 using TrenchSats = StaticVector<TrenchSat, kMaxSatsPerEpoch>;
 

@@ -50,6 +50,9 @@ struct TrenchSummary {
   int corrected = 0;
   double correction_m = 0.0;  // sum of the corrections applied
   int hypotheses = 0;         // lateral hypotheses solved
+  double width_m = 0.0;       // the section's W
+  // Trench protection level (trench_protection.hpp), 0 when none could be formed.
+  double hpl_m = 0.0, vpl_m = 0.0;
 };
 
 class TrenchStage {
@@ -57,8 +60,9 @@ class TrenchStage {
   explicit TrenchStage(TrenchOptions options);  // throws std::invalid_argument (validate())
 
   /// Classifies `in` from `prior_m` (ECEF) in the section `sections` gives there and applies the
-  /// policy into `out`. `heading_en` (unit east/north vector) is the direction of travel, or null.
-  /// The wls options / time feed the hypotheses' trial solutions. Allocation-free.
+  /// policy into `out` (state Applied; otherwise `out` is left as it was and `in` stands). `heading_en` (unit
+  /// east/north vector) is the direction of travel, or null. The wls options / time feed the hypotheses'
+  /// trial solutions. Allocation-free.
   TrenchSummary apply(const MeasurementSet& in, const Eigen::Vector3d& prior_m,
                       const Eigen::Vector2d* heading_en, const StreetSectionSource& sections,
                       const WlsOptions& wls, double gps_tow_s, double day_of_year, MeasurementSet& out);
