@@ -15,9 +15,10 @@ add_library(urbantoll::sim ALIAS sim)
 # `urbantoll` program in services/cli: common (DDS conversions, security, log escaping), the fix
 # CSV of `solve` (also written by replay), server (everything `serve` runs but its command line)
 # and replay (likewise).
-add_library(service_common STATIC common/dds_convert.cpp common/dds_security.cpp common/positioning_settings.cpp)
+add_library(service_common STATIC common/dds_convert.cpp common/dds_security.cpp common/positioning_settings.cpp
+  common/trench_sections.cpp)
 target_include_directories(service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(service_common PUBLIC urbantoll::gnss urbantoll::proto CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(service_common PUBLIC urbantoll::gnss urbantoll::tolling urbantoll::proto CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE urbantoll_warnings)
 add_library(urbantoll::service_common ALIAS service_common)
 

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <vector>
 
 namespace urbantoll::cli {
 
@@ -17,5 +18,12 @@ std::function<int()> add_serve_command(CLI::App& app);
 std::function<int()> add_replay_command(CLI::App& app);
 /// Adds `sim` (services/sim) to app.
 std::function<int()> add_sim_command(CLI::App& app);
+/// A `trench` subcommand defined in its own file: adds itself to the `trench` app, returns its runner.
+using TrenchSubcommand = std::function<std::function<int()>(CLI::App& trench)>;
+/// Adds `trench` (street sections, docs/urban-trench.md) with `derive` (trench_command.cpp) and the
+/// subcommands in `more`, e.g. {add_trench_learn_command}; the returned function runs the one chosen.
+std::function<int()> add_trench_command(CLI::App& app, const std::vector<TrenchSubcommand>& more = {});
+/// Adds `trench learn` (trench_learn_command.cpp) to the `trench` app: a TrenchSubcommand.
+std::function<int()> add_trench_learn_command(CLI::App& trench);
 
 }  // namespace urbantoll::cli

@@ -165,6 +165,8 @@ int run_eval(const EvalArgs& a) {
     j["v_median_m"] = r.vertical.median;
     j["v_p95_m"] = r.vertical.p95;
     j["v_max_m"] = r.vertical.max;
+    j["d3_median_m"] = r.three_d.median;
+    j["d3_p95_m"] = r.three_d.p95;
     j["valid_fixes"] = r.valid_fixes;
     j["valid_pct"] = r.valid_pct;
     j["h_valid_median_m"] = r.horizontal_valid.median;
@@ -183,6 +185,7 @@ int run_eval(const EvalArgs& a) {
               r.horizontal.max);
   std::printf("vertical error           %8.2f %8.2f %8.2f\n", r.vertical.median, r.vertical.p95,
               r.vertical.max);
+  std::printf("3D error                 %8.2f %8.2f %8.2f\n", r.three_d.median, r.three_d.p95, r.three_d.max);
   std::printf("valid (integrity-checked) %7d   %6.1f %% of epochs, H median %.2f m, p95 %.2f m\n",
               r.valid_fixes, r.valid_pct, r.horizontal_valid.median, r.horizontal_valid.p95);
   std::printf("error > HPL              %8d   %6.2f %% of valid fixes\n", r.hpl_exceeded, r.hpl_exceeded_pct);

@@ -15,7 +15,7 @@ using gnss::kRadToDeg;
 
 const char* fix_csv_header() {
   return "week,tow,x,y,z,lat,lon,h,nsat,mode,status,hpl,vpl,nsat_in,excluded,gdop,hdop,vdop,clock_m,"
-         "test,threshold,excluded_sats";
+         "test,threshold,excluded_sats,nlos,corr_m,tpl_h,tpl_v";
 }
 
 void FixWriter::Closer::operator()(std::FILE* f) const {
@@ -165,6 +165,18 @@ void FixWriter::write(const gnss::Fix& f) {
     l.empty(6);
   }
   l.text(excluded);
+  if (f.trench.state == gnss::TrenchState::Applied) {
+    l.integer(f.trench.nlos + f.trench.blocked);
+    l.fixed(f.trench.correction_m, 3);
+    if (f.trench.hpl_m > 0.0) {
+      l.fixed(f.trench.hpl_m, 3);
+      l.fixed(f.trench.vpl_m, 3);
+    } else {
+      l.empty(2);
+    }
+  } else {
+    l.empty(4);
+  }
   l.flush_to(out);
 }
 

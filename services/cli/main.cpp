@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   runners["serve"] = urbantoll::cli::add_serve_command(app);
   runners["replay"] = urbantoll::cli::add_replay_command(app);
   runners["sim"] = urbantoll::cli::add_sim_command(app);
+  runners["trench"] = urbantoll::cli::add_trench_command(app, {urbantoll::cli::add_trench_learn_command});
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

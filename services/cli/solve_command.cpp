@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "common/positioning_settings.hpp"
 #include "common/split_list.hpp"
+#include "common/trench_sections.hpp"
 #include "fix_writer.hpp"
 #include "gnss/core/constants.hpp"
 #include "gnss/ephemeris/nav_store.hpp"
@@ -34,6 +35,13 @@ struct SolveArgs {
   service::PositioningSettings positioning;  // the options `serve` shares (common/positioning_settings)
 };
 
+/// What the Urban Trench did with a satellite.
+const char* trench_use(const gnss::SatResult& r) {
+  if (r.trench_dropped) return "dropped";
+  if (r.trench_disputed) return "disputed";
+  return r.correction_m != 0.0 ? "corrected" : "kept";
+}
+
 /// Per-satellite residual rows, like RTKLIB's $SAT solution-status records.
 class ResidualWriter {
  public:
@@ -41,17 +49,24 @@ class ResidualWriter {
     if (path.empty()) return;
     file_.reset(std::fopen(path.c_str(), "w"));
     if (!file_) throw std::runtime_error("cannot write " + path);
-    std::fputs("week,tow,sat,az_deg,el_deg,cn0,residual_m,sigma_m,iono_m,tropo_m,used,excluded\n",
-               file_.get());
+    std::fputs(
+        "week,tow,sat,az_deg,el_deg,cn0,residual_m,sigma_m,iono_m,tropo_m,used,excluded,class,reflections,"
+        "extra_m,trench_use\n",
+        file_.get());
   }
   void write(const gnss::Fix& f) {
     if (!file_ || !f.has_position()) return;
     for (const auto& r : f.sat_results) {
-      std::fprintf(file_.get(), "%d,%.3f,%s,%.3f,%.3f,%.1f,%.3f,%.3f,%.3f,%.3f,%d,%d\n",
+      std::fprintf(file_.get(), "%d,%.3f,%s,%.3f,%.3f,%.1f,%.3f,%.3f,%.3f,%.3f,%d,%d,",
                    f.gps_time_valid ? f.time.week() : -1, f.gps_time_valid ? f.time.tow_s() : f.stamp_s,
                    r.sat.to_string().c_str(), r.azimuth_rad * gnss::kRadToDeg,
                    r.elevation_rad * gnss::kRadToDeg, r.cn0_dbhz, r.residual_m, r.sigma_m, r.iono_m,
                    r.tropo_m, r.used ? 1 : 0, r.excluded ? 1 : 0);
+      if (r.trench_known)
+        std::fprintf(file_.get(), "%s,%d,%.3f,%s\n", gnss::to_string(r.trench_class), r.reflections,
+                     r.extra_m, trench_use(r));
+      else
+        std::fputs(",,,\n", file_.get());
     }
   }
   void close() {
@@ -84,7 +99,13 @@ int run_solve(const SolveArgs& a) {
     for (const auto& f : split_commas(a.nav)) gnss::read_rinex_nav(f, nav);
     nav.finalize();
   }
-  const gnss::SolveContext context{smartloc ? nullptr : &nav};
+  std::unique_ptr<trench::SectionIndex> sections;
+  if (!a.positioning.trench.empty()) {
+    std::string summary;
+    sections = service::load_trench_sections(a.positioning.trench, &summary);
+    if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
+  }
+  const gnss::SolveContext context{smartloc ? nullptr : &nav, sections.get()};
   FixWriter writer(a.out);
   ResidualWriter residuals(a.residuals);
   const std::uint64_t total = std::filesystem::file_size(a.obs);

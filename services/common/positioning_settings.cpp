@@ -44,6 +44,10 @@ gnss::PipelineOptions to_pipeline_options(const PositioningSettings& a) {
   o.wls.cn0_decade_db = a.cn0_decade_db;
   o.consensus.inlier_sigma = a.inlier_sigma;
   o.consensus.trials = a.trials;
+  o.trench.correction.policy = gnss::nlos_policy_from_string(a.nlos);
+  o.trench.correction.fill = gnss::mixed_fill_from_string(a.trench_fill);
+  o.trench.lateral_hypotheses = a.trench_hypotheses;
+  o.trench.correction.max_reflections = a.trench_max_reflections;
   if (const std::string why = o.validate(); !why.empty()) throw std::invalid_argument(why);
   return o;
 }

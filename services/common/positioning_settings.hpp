@@ -25,6 +25,12 @@ struct PositioningSettings {
   double cn0_decade_db = gnss::WlsOptions{}.cn0_decade_db;
   double inlier_sigma = gnss::ConsensusOptions{}.inlier_sigma;
   int trials = gnss::ConsensusOptions{}.trials;
+  // Urban Trench (docs/urban-trench.md): the sections file is loaded by the command.
+  std::string trench;  // sections GeoJSON; empty = no trench
+  std::string nlos = gnss::to_string(gnss::NlosCorrectionOptions{}.policy);
+  std::string trench_fill = gnss::to_string(gnss::NlosCorrectionOptions{}.fill);
+  int trench_hypotheses = gnss::TrenchOptions{}.lateral_hypotheses;
+  int trench_max_reflections = gnss::NlosCorrectionOptions{}.max_reflections;
 };
 
 /// Maps the settings onto the pipeline's options; throws std::invalid_argument for a name that is
@@ -60,6 +66,19 @@ std::vector<Option<Config>> positioning_options(Access access) {
       option<Config, double>("inlier-sigma", "Robust mode: consistency bound in sigmas",
                              field(&S::inlier_sigma)),
       option<Config, int>("trials", "Robust mode: satellite subsets tried per epoch", field(&S::trials)),
+      option<Config, std::string>("trench", "Urban Trench street sections (GeoJSON, docs/urban-trench.md)",
+                                  field(&S::trench)),
+      option<Config, std::string>("nlos", "With --trench: keep | exclude (LOS-only) | correct (mixed)",
+                                  field(&S::nlos)),
+      option<Config, std::string>(
+          "trench-fill", "With --nlos correct: all | until-solvable (the paper: only as many as needed)",
+          field(&S::trench_fill)),
+      option<Config, int>("trench-hypotheses",
+                          "With --trench: lateral positions tried across the street (1 = the section's P)",
+                          field(&S::trench_hypotheses)),
+      option<Config, int>("trench-max-reflections",
+                          "With --nlos correct: NLOS ranges of more reflections are dropped, not corrected",
+                          field(&S::trench_max_reflections)),
   };
 }
 

@@ -120,8 +120,18 @@ VehicleState& EpochProcessor::admit(const std::string& id, VehicleState* v, cons
   return *v;
 }
 
+namespace {
+void count_trench(const gnss::TrenchSummary& t, ServerMetrics& m) {
+  if (t.state == gnss::TrenchState::Off) return;
+  m.trench_epochs[static_cast<std::size_t>(t.state)].fetch_add(1, std::memory_order_relaxed);
+  m.trench_nlos_satellites.fetch_add(static_cast<std::uint64_t>(t.nlos + t.blocked),
+                                     std::memory_order_relaxed);
+  m.trench_dropped_satellites.fetch_add(static_cast<std::uint64_t>(t.dropped), std::memory_order_relaxed);
+}
+}  // namespace
+
 gnss::Fix EpochProcessor::solve(VehicleState& v, Order order, const gnss::NavStore& nav) {
-  const gnss::SolveContext context{&nav};
+  const gnss::SolveContext context{&nav, ctx_.sections};
   if (order == Order::Late) {
     // An epoch older than the vehicle's newest (re-sent after a restart) cannot enter its tracking
     // filter: a single-epoch pipeline positions it, the vehicle's own is left as it is.
@@ -182,6 +192,7 @@ void EpochProcessor::process(EpochItem& item) {
   if (apply_sender_position_policy(sender, ctx_.trust_sender_positions, fix))
     m.sender_positions_capped.fetch_add(1, std::memory_order_relaxed);
   m.solve.observe(seconds_since(t_solve));
+  count_trench(fix.trench, m);
   store(id, s, v, fix);
 }
 

@@ -24,7 +24,8 @@ namespace urbantoll::server {
 
 /// Shared by every shard.
 struct ProcessingContext {
-  gnss::PipelineOptions pipeline_options;  // checked (validate) by the caller
+  gnss::PipelineOptions pipeline_options;               // checked (validate) by the caller
+  const gnss::StreetSectionSource* sections = nullptr;  // Urban Trench sections (--trench), or none
   std::shared_ptr<const gnss::IntegrityThresholds> thresholds;
   /// Epoch times later than the server clock plus this, or jumping ahead of their vehicle's last
   /// epoch by more than the server time elapsed plus this, are refused.

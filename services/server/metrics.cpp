@@ -110,6 +110,19 @@ std::string render_prometheus(const ServerMetrics& m, const MetricGauges& g) {
           "Fixes from sender-supplied satellite positions whose status was lowered (unverifiable, off the "
           "ground).",
           m.sender_positions_capped.load(std::memory_order_relaxed));
+  out +=
+      "# HELP urbantoll_trench_epochs_total Epochs the Urban Trench stage saw (--trench), by what it did.\n"
+      "# TYPE urbantoll_trench_epochs_total counter\n";
+  for (const gnss::TrenchState st :
+       {gnss::TrenchState::NoPrior, gnss::TrenchState::NoSection, gnss::TrenchState::Applied})
+    line(out, "urbantoll_trench_epochs_total", std::string("state=\"") + gnss::to_string(st) + "\"",
+         static_cast<double>(m.trench_epochs[static_cast<std::size_t>(st)].load(std::memory_order_relaxed)));
+  counter(out, "urbantoll_trench_nlos_satellites_total",
+          "Satellites the Urban Trench predicted NLOS or blocked.",
+          m.trench_nlos_satellites.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_trench_dropped_satellites_total",
+          "Satellites the Urban Trench kept from the estimator (--nlos exclude, or beyond correction).",
+          m.trench_dropped_satellites.load(std::memory_order_relaxed));
   if (g.store_health) {
     const store::StoreHealth h = g.store_health();
     gauge(out, "urbantoll_store_healthy", "1 while the store commits, 0 while its commits fail.",

@@ -51,6 +51,10 @@ struct ServerMetrics {
   std::atomic<std::uint64_t> dds_samples_rejected{0};  // refused by the DDS reader itself (its limits)
   std::atomic<std::uint64_t> fixes_store_duplicates{0};   // already stored: acknowledged with the stored fix
   std::atomic<std::uint64_t> sender_positions_capped{0};  // fixes whose status the sender policy lowered
+  // Urban Trench (--trench): epochs by TrenchState (off, no-prior, no-section, applied), satellites.
+  std::array<std::atomic<std::uint64_t>, 4> trench_epochs{};
+  std::atomic<std::uint64_t> trench_nlos_satellites{0};     // predicted NLOS or blocked
+  std::atomic<std::uint64_t> trench_dropped_satellites{0};  // not given to the estimator
   LatencyHistogram queue_wait, solve, store, end_to_end;
 
   void reject(service::EpochRejection r) {

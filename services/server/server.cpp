@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/trench_sections.hpp"
 #include "gnss/rinex/nav_reader.hpp"
 #include "server/fix_record.hpp"
 
@@ -52,6 +53,14 @@ DdsContextOptions dds_options(const ServerConfig& cfg, WriterDirectory& writers)
   return o;
 }
 
+std::unique_ptr<trench::SectionIndex> load_sections(const ServerConfig& cfg) {
+  if (cfg.positioning.trench.empty()) return nullptr;
+  std::string summary;
+  auto index = service::load_trench_sections(cfg.positioning.trench, &summary);
+  spdlog::info("serve: Urban Trench: {}, NLOS policy {}", summary, cfg.positioning.nlos);
+  return index;
+}
+
 ProcessingContext processing_context(const ServerConfig& cfg) {
   ProcessingContext ctx;
   ctx.pipeline_options = service::to_pipeline_options(cfg.positioning);  // checked
@@ -93,6 +102,7 @@ Server::Server(const ServerConfig& cfg)
     : cfg_(validated(cfg)),
       book_(read_nav_files(cfg.nav, metrics_)),
       admission_(cfg.allow_list),
+      sections_(load_sections(cfg)),
       ctx_(processing_context(cfg)),
       writers_(kEpochTopic),
       dds_(dds_options(cfg, writers_)),
@@ -100,6 +110,7 @@ Server::Server(const ServerConfig& cfg)
       store_(open_store(cfg, metrics_, publisher_)) {
   if (admission_.enabled())
     spdlog::info("serve: allow-list {}: {} vehicles admitted", cfg.allow_list, admission_.size());
+  ctx_.sections = sections_.get();
   ctx_.admission = &admission_;
   ctx_.writers = &writers_;
   ctx_.metrics = &metrics_;

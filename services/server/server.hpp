@@ -23,6 +23,7 @@
 #include "server/vehicle_allow_list.hpp"
 #include "server/writer_directory.hpp"
 #include "tolling/store/sqlite_fix_store.hpp"
+#include "tolling/trench/section_index.hpp"
 
 namespace urbantoll::server {
 
@@ -63,6 +64,7 @@ class Server {
   ServerMetrics metrics_;
   EphemerisBook book_;
   VehicleAdmission admission_;
+  std::unique_ptr<trench::SectionIndex> sections_;  // --trench, or null
   ProcessingContext ctx_;
   WriterDirectory writers_;
   DdsContext dds_;
