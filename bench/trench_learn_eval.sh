@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # `urbantoll trench learn` on the simulator with the true sections hidden (docs/urban-trench.md,
 # "Learned from the fleet"). Per scene: simulate LEARN + HOLDOUT vehicles; solve the LEARN vehicles
-# (spp, --residuals) with a naive sections file (the true streets' lines and carriageways, W = 20 m,
-# H = 15 m, P = 0.5, height_guessed: the true W/H/P are replaced; the learner never sees labels.csv nor
-# the true file); learn from the first 5, 20, 50, ... of them; print the median |W error| and |H error|
-# of the learned sections against the true ones per fleet size; then position the HOLDOUT vehicles
-# (not used for learning) with `solve --mode spp` and no trench / the naive / the learned (largest
-# fleet) / the true sections (--nlos correct) and print the median and 95th-percentile 3D errors and
-# how often the trench's classes agree with the simulator's labels.
+# as a server would have them (default mode, --residuals; no sections); make a naive sections file
+# (the true file's lines and carriageways, W = 20 m, H = 15 m, P = 0.5, height_guessed: the true
+# W/H/P are gone; the learner never sees labels.csv nor the true file); learn from the first 5, 20,
+# 50, ... of them; print the median |W error|, |H error| and |P error| of the learned sections against
+# the true ones per fleet size; then position the HOLDOUT vehicles (not used for learning) with
+# `solve --mode spp` and no trench / the naive / the learned (largest fleet) / the true sections
+# (--nlos correct) and print the median and 95th-percentile 3D errors and how often the trench's
+# classes agree with the simulator's labels (LOS and MULTIPATH = direct).
 #
 #   bench/trench_learn_eval.sh [BIN_DIR] [DATA_DIR]
 #   env: SCENES ("grands-boulevards canyon:20,25,1500"), LEARN (100), HOLDOUT (20), DURATION (600 s),
-#        FLEETS ("5 20 50 100"), SEED (7), WORK (kept; default a temporary directory, removed unless KEEP=1), JOBS (2)
+#        FLEETS ("5 20 50 100"), SEED (7), JOBS (2),
+#        WORK (kept; default: a temporary directory, removed unless KEEP=1)
 # bash + python3 (standard library) only.
 set -euo pipefail
 

@@ -214,7 +214,7 @@ void read_vehicle(const fs::path& fixes_path, const fs::path& res_path, const tr
   CsvFile r(res_path);
   const int cw = r.column("week"), ct = r.column("tow"), cs = r.column("sat"), caz = r.column("az_deg"),
             cel = r.column("el_deg"), ccn0 = r.column("cn0"), cres = r.column("residual_m"),
-            csig = r.column("sigma_m"), cused = r.column("used");
+            cused = r.column("used");
   std::vector<std::string> row;
   while (r.next(row)) {
     ++in.rows;
@@ -229,8 +229,6 @@ void read_vehicle(const fs::path& fixes_path, const fs::path& res_path, const tr
     o.elevation_rad = r.number(row, cel) * gnss::kDegToRad;
     o.cn0_dbhz = r.number(row, ccn0);
     o.residual_m = r.number(row, cres);
-    o.sigma_m = r.number(row, csig);
-    if (!std::isfinite(o.sigma_m)) o.sigma_m = 0.0;
     o.used = r.number(row, cused) == 1.0;
     o.clock = cs < static_cast<int>(row.size()) ? clock_of(row[cs]) : 0;
     o.epoch = place.epoch;

@@ -71,7 +71,7 @@ struct Fleet {
                        std::asin(rng.uniform(std::sin(10.0 * kDeg), std::sin(85.0 * kDeg)))});
       for (int e = 0; e < epochs_per_pass; ++e, ++epoch_id) {
         std::vector<SatObservation> ep;
-        std::vector<double> bias;
+        std::vector<double> bias, sigma;  // the solver's weights: its own C/N0 law
         for (const Sky& s : sky) {
           const double az = s.az + 0.0005 * e, el = s.el;
           const auto pr = predict_signal(truth, lateral, az, el);
@@ -83,7 +83,7 @@ struct Fleet {
           o.elevation_rad = el;
           o.cn0_dbhz = std::round(cn0 * 10.0) / 10.0;
           const double weight_sigma = 3.0 * std::pow(10.0, (45.0 - cn0) / 8.0);
-          o.sigma_m = std::sqrt(0.18 / (std::sin(el) * std::sin(el)) + weight_sigma * weight_sigma);
+          sigma.push_back(std::sqrt(0.18 / (std::sin(el) * std::sin(el)) + weight_sigma * weight_sigma));
           o.used = true;
           o.epoch = epoch_id;
           o.time_s = 1000.0 * (first_pass + p) + e;
@@ -101,7 +101,7 @@ struct Fleet {
           const double ce = std::cos(ep[i].elevation_rad);
           h.row(i) << -ce * std::sin(ep[i].azimuth_rad), -ce * std::cos(ep[i].azimuth_rad),
               -std::sin(ep[i].elevation_rad), 1.0;
-          w(i) = 1.0 / (ep[i].sigma_m * ep[i].sigma_m);
+          w(i) = 1.0 / (sigma[static_cast<std::size_t>(i)] * sigma[static_cast<std::size_t>(i)]);
           b(i) = bias[static_cast<std::size_t>(i)];
         }
         const Eigen::VectorXd dx =
@@ -150,15 +150,15 @@ TEST(TrenchLearn, RecoversWidthHeightsAndLateral) {
   ASSERT_GT(obs.size(), 2000u);
   const auto fit = urbantoll::trench::fit_section(naive_record(truth), obs, kLaw);
   ASSERT_EQ(fit.outcome, LearnOutcome::Learned);
-  EXPECT_EQ(fit.passes, 30);
+  EXPECT_EQ(fit.passes, 30);  // (a pass all of whose epochs have < 5 signals would not count)
   // Tolerances: the data are drawn from the trench model itself, so the estimate is off by noise
   // and by what the learner assumes beyond the model: 30 passes of 10 epochs (2 s spacing) of ~6
   // signals leave a jackknife spread of 0.3-1 m, and the learner's allowance for the trench's
   // reflection count being wrong (p_same_reflections 0.8, here it is always right) and for the
-  // extra path's share of noise pulls W and H 3-5 % low (over ten seeds: W 22.0-23.6, H_left
-  // 16.0-17.8, H_right 11.1-12.4, P 0.61-0.65). 2 m on W and the heights (8 % of W, two thirds of a
-  // coarse step) and 0.05 on P (1.2 m across this street) hold those, and are far from the naive
-  // start (W 20, H 15, P 0.5).
+  // extra path's share of noise pulls W and H 3-5 % low (over twelve seeds: W 22.4-23.5, H_left
+  // 16.1-17.7, H_right 10.9-11.9, P 0.61-0.65). 2 m on W and the heights (8 % of W, two thirds of
+  // a coarse step) and 0.05 on P (1.2 m across this street) hold those, and are far from the
+  // naive start (W 20, H 15, P 0.5).
   EXPECT_NEAR(fit.width_m, truth.width_m, 2.0);
   EXPECT_NEAR(fit.height_left_m, truth.height_left_m, 2.0);
   EXPECT_NEAR(fit.height_right_m, truth.height_right_m, 2.0);

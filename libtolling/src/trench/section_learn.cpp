@@ -19,7 +19,9 @@
 //    blocked signal that was tracked counts as NLOS times p_blocked_tracked. The re-solved residual
 //    of a truly LOS signal is 0 + noise; of a truly NLOS one the extra path of 1, 2 or 3 wall
 //    reflections (image method), the trench's count with p_same_reflections, the others sharing
-//    the rest (walls are not flat-topped: a lower stretch lets a path of fewer bounces over).
+//    the rest (walls are not flat-topped: a lower stretch lets a path of fewer bounces over); of a
+//    predicted-blocked one any value in the outlier range (a path the trench does not know: were
+//    it a mixture of the three, blocking would explain every residual and the walls would grow).
 //    Noise: code noise growing as 1/sqrt(C/N0), a floor for model errors, a share of the extra path,
 //    in a mixture with a uniform outlier density. The trench's angles are scale-free (W and H
 //    scaled together predict the same classes): the C/N0 looks fix the ratios and P, the extra
@@ -115,9 +117,10 @@ constexpr double kScaleFineStep = 0.005;
 constexpr int kStartCells = 3;
 // Rank of H^T S^-1 H: a reciprocal condition number below this is a singular epoch geometry.
 constexpr double kMinRcond = 1e-9;
-// An epoch re-solved on its strong signals only when their PDOP is at most this: at 6 a metre of
-// code noise moves the solution by up to 6 m, still below the extra paths that set the scale.
-constexpr double kMaxStrongPdop = 6.0;
+// An epoch is re-solved on its strong signals only when their PDOP is at most this. The strong
+// signals of a street lie along it, so their geometry is poor (PDOP 5-15 is common in a canyon);
+// only the near-singular ones are refused: the mixture's outlier share takes the rest.
+constexpr double kMaxStrongPdop = 20.0;
 
 /// The parameters of one hypothesis.
 struct Theta {
@@ -169,6 +172,7 @@ class Likelihood {
     log_blocked_ = std::log(o.p_blocked_tracked);
     log_outlier_ = std::log(o.residual_outlier_probability / o.residual_outlier_range_m);
     inlier_ = 1.0 - o.residual_outlier_probability;
+    unknown_density_ = 1.0 / o.residual_outlier_range_m;
     same_w_ = o.p_same_reflections;
     other_w_ = 0.5 * (1.0 - o.p_same_reflections);
   }
@@ -231,10 +235,15 @@ class Likelihood {
         const double r = d_.r_strong[i];
         if (std::isnan(r)) continue;
         const double dens_los = normal(r, d_.s0_2[i]);
-        double dens_nlos = 0.0;
-        for (int j = 0; j < 3; ++j) {
-          const double share = o_.residual_extra_fraction * path[k][j];
-          dens_nlos += path_w[k][j] * normal(r - path[k][j], d_.s0_2[i] + share * share);
+        // Truly NLOS: over 1, 2 or 3 reflections; predicted blocked, over a path the trench does
+        // not know (any extra in the outlier range).
+        double dens_nlos = unknown_density_;
+        if (cls[k] != gnss::SignalClass::Blocked) {
+          dens_nlos = 0.0;
+          for (int j = 0; j < 3; ++j) {
+            const double share = o_.residual_extra_fraction * path[k][j];
+            dens_nlos += path_w[k][j] * normal(r - path[k][j], d_.s0_2[i] + share * share);
+          }
         }
         const double dens = inlier_ * ((1.0 - nlos_post[k]) * dens_los + nlos_post[k] * dens_nlos);
         const double lg = dens > 0.0 ? std::log(dens) : -1e300;
@@ -256,7 +265,8 @@ class Likelihood {
 
   const Prepared& d_;
   const LearnOptions& o_;
-  double log_blocked_ = 0.0, log_outlier_ = 0.0, inlier_ = 0.0, same_w_ = 0.0, other_w_ = 0.0;
+  double log_blocked_ = 0.0, log_outlier_ = 0.0, inlier_ = 0.0, unknown_density_ = 0.0, same_w_ = 0.0,
+         other_w_ = 0.0;
 };
 
 /// The bounds of each parameter for one section.
@@ -361,20 +371,21 @@ std::vector<double> grid(double lo, double hi, double step) {
   return v;
 }
 
-/// The epoch re-solved on its strong signals (those that look LOS, with a weight): the least-squares
-/// step dx that takes the solver's solution to theirs, applied to the residuals of the others,
-/// r' = r - h dx: against a solution of direct signals only, a reflected signal's residual is its
-/// extra path (the solver's own solution absorbed part of it). NaN for the strong signals, for the
-/// others when fewer strong signals than unknowns, or a singular geometry.
+/// The epoch re-solved on its strong signals (used in the solution, looking LOS; weighted by the
+/// learner's noise variances `noise_var`): the least-squares step dx that takes the solver's
+/// solution to theirs, applied to the residuals of the others, r' = r - h dx: against a solution of
+/// direct signals, a reflected signal's residual is its extra path (the solver's own solution
+/// absorbed part of it). NaN for the strong signals, for the others when the epoch has fewer strong
+/// signals than unknowns (or only strong ones) or their geometry is near-singular, for a signal
+/// whose clock no strong signal shares.
 void strong_residuals(std::span<const SatObservation> obs, std::span<const unsigned char> looks_nlos,
-                      std::vector<double>& out) {
+                      std::span<const double> noise_var, std::vector<double>& out) {
   const int n = static_cast<int>(obs.size());
   const std::size_t first = out.size();
   out.resize(first + obs.size(), std::numeric_limits<double>::quiet_NaN());
   const auto strong = [&](int i) {
     const auto& o = obs[static_cast<std::size_t>(i)];
-    return o.used && !looks_nlos[static_cast<std::size_t>(i)] && o.sigma_m > 0.0 &&
-           std::isfinite(o.residual_m);
+    return o.used && !looks_nlos[static_cast<std::size_t>(i)] && std::isfinite(o.residual_m);
   };
   std::vector<int> clocks;
   int count = 0;
@@ -402,14 +413,15 @@ void strong_residuals(std::span<const SatObservation> obs, std::span<const unsig
       has_clock[static_cast<std::size_t>(i)] = true;
     }
     if (strong(i)) {
-      w(i) = 1.0 / (o.sigma_m * o.sigma_m);
+      w(i) = 1.0 / noise_var[static_cast<std::size_t>(i)];
       r(i) = o.residual_m;
     }
   }
   const Eigen::MatrixXd hw = h.transpose() * w.asDiagonal();  // u x n
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(hw * h);
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > kMinRcond)) return;
-  // The strong signals' own geometry (unweighted): a poor one turns their noise into metres.
+  // The strong signals' own geometry (unweighted): a near-singular one turns their noise into
+  // tens of metres.
   Eigen::MatrixXd hs(count, u);
   for (int i = 0, row = 0; i < n; ++i)
     if (strong(i)) hs.row(row++) = h.row(i);
@@ -477,9 +489,9 @@ Prepared prepare(const SectionRecord& rec, std::span<const SatObservation> obs, 
       d.s0_2.push_back(code * code + o.residual_floor_m * o.residual_floor_m);
     }
     if (o.use_residuals) {
-      strong_residuals(
-          sats, std::span<const unsigned char>(d.looks_nlos).subspan(static_cast<std::size_t>(ep.first)),
-          d.r_strong);
+      const auto from = static_cast<std::size_t>(ep.first);
+      strong_residuals(sats, std::span<const unsigned char>(d.looks_nlos).subspan(from),
+                       std::span<const double>(d.s0_2).subspan(from), d.r_strong);
     } else {
       d.r_strong.resize(d.az.size(), std::numeric_limits<double>::quiet_NaN());
     }

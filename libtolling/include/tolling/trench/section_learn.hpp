@@ -51,7 +51,7 @@ struct LearnOptions {
   double p_trench_nlos_if_los = 0.05;     // ... and predicted LOS, reflected
   double p_same_reflections = 0.8;        // a reflected signal's path has the trench's count of bounces
   double p_blocked_tracked = 1.0;         // a tracked signal the trench calls blocked (vs NLOS)
-  bool use_residuals = true;              // the residual term (needs sigma_m and used)
+  bool use_residuals = true;              // the residual term
   double residual_sigma_40_m = 1.0;       // code noise at 40 dB-Hz, growing as 1/sqrt(C/N0)
   double residual_floor_m = 2.0;          // model error of every residual (atmosphere, facades)
   double residual_extra_fraction = 0.15;  // and a share of the predicted extra path
@@ -69,11 +69,12 @@ struct LearnOptions {
 };
 
 /// One tracked signal of one vehicle epoch in one section, as `urbantoll solve --residuals` gives it.
+/// Its lateral position is the section's P (learned or given) for a from -> to pass, 1 - P for a
+/// reversed one, as the trench stage places a vehicle.
 struct SatObservation {
   double azimuth_rad = 0.0, elevation_rad = 0.0;
   double cn0_dbhz = 0.0;
   double residual_m = 0.0;  // observed - modelled at the solver's least-squares solution (NaN: none)
-  double sigma_m = 0.0;     // the solver's sigma (its weight in the epoch's re-solve); <= 0: none
   bool used = false;        // in the solution (only used signals can be strong ones)
   int clock = 0;            // receiver clock group (the constellation) of the solution
   std::int64_t epoch = 0;   // the observations of one vehicle epoch share it
@@ -90,9 +91,10 @@ struct Cn0Law {
   double at(double elevation_rad) const;
 };
 
-/// The upper `los_quantile` of C/N0 per sin(el) bin, a straight line through them weighted by the
-/// bins' counts, its slope >= 0 (a patch antenna gains towards the zenith). With fewer than two
-/// bins: flat at the quantile of all. Throws std::invalid_argument when obs is empty.
+/// The upper `los_quantile` of C/N0 per sin(el) bin (bins of at least law_min_per_bin), a straight
+/// line through them (each bin counting once, slope >= 0: a patch antenna gains towards the zenith),
+/// refitted without the bins more than law_drop_db under it. With fewer than two bins: flat at the
+/// quantile of all. Throws std::invalid_argument when obs is empty or has no C/N0.
 Cn0Law fit_los_cn0_law(std::span<const SatObservation> obs, const LearnOptions& options = {});
 
 enum class LearnOutcome : std::uint8_t { Learned, NotSelected, FewPasses, FewObservations };
