@@ -36,24 +36,7 @@ epochs=$(($(wc -l < "$work/solve.csv") - 1))
 [ "$(field lost)" -eq 0 ] && ok "0 lost" || bad "lost $(field lost)"
 
 # Same rows as solve: time, status, position to 1 mm.
-if python3 - "$work/solve.csv" "$work/replay.csv" << 'PY'; then ok "fixes identical to solve (status, position to 1e-3 m)"; else bad "fixes differ from solve"; fi
-import csv, sys
-a = list(csv.DictReader(open(sys.argv[1])))
-b = list(csv.DictReader(open(sys.argv[2])))
-if len(a) != len(b):
-    sys.exit(f"    {len(a)} solve rows, {len(b)} replay rows")
-diff = 0
-for i, (r, s) in enumerate(zip(a, b)):
-    same = r["week"] == s["week"] and r["tow"] == s["tow"] and r["status"] == s["status"] and bool(r["x"]) == bool(s["x"])
-    if same and r["x"]:
-        same = max(abs(float(r[k]) - float(s[k])) for k in "xyz") <= 1e-3
-    if not same:
-        if diff < 3:
-            print(f"    row {i + 2}: solve {r['tow']} {r['status']} {r['x']} | replay {s['tow']} {s['status']} {s['x']}")
-        diff += 1
-if diff:
-    sys.exit(f"    {diff} of {len(a)} rows differ")
-PY
+if same_fixes "$work/solve.csv" "$work/replay.csv"; then ok "fixes identical to solve (status, position to 1e-3 m)"; else bad "fixes differ from solve"; fi
 
 metrics=$(curl -sf "http://127.0.0.1:$port/metrics")
 counter() { awk -v n="$1" '$1 == n {print $2}' <<< "$metrics"; }

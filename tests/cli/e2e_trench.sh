@@ -55,24 +55,7 @@ for _ in $(seq 50); do curl -sf "http://127.0.0.1:$port/metrics" > /dev/null && 
 timeout 60 "$bin/urbantoll" replay --domain $domain --settle 2 --source "$obs" --nav "$nav" \
   --out "$work/replay.csv" --wait-fixes 20 > "$work/replay.out" 2> "$work/replay.err" ||
   { cat "$work/replay.err"; exit 1; }
-if python3 - "$work/trench.csv" "$work/replay.csv" << 'PY'; then ok "serve --trench fixes identical to solve --trench (1e-3 m)"; else bad "serve --trench fixes differ"; fi
-import csv, sys
-a = list(csv.DictReader(open(sys.argv[1])))
-b = list(csv.DictReader(open(sys.argv[2])))
-if len(a) != len(b):
-    sys.exit(f"    {len(a)} solve rows, {len(b)} replay rows")
-diff = 0
-for i, (r, s) in enumerate(zip(a, b)):
-    same = r["tow"] == s["tow"] and r["status"] == s["status"] and bool(r["x"]) == bool(s["x"])
-    if same and r["x"]:
-        same = max(abs(float(r[k]) - float(s[k])) for k in "xyz") <= 1e-3
-    if not same:
-        if diff < 3:
-            print(f"    row {i + 2}: solve {r['tow']} {r['status']} {r['x']} | replay {s['tow']} {s['status']} {s['x']}")
-        diff += 1
-if diff:
-    sys.exit(f"    {diff} of {len(a)} rows differ")
-PY
+if same_fixes "$work/trench.csv" "$work/replay.csv"; then ok "serve --trench fixes identical to solve --trench (1e-3 m)"; else bad "serve --trench fixes differ"; fi
 metrics=$(curl -sf "http://127.0.0.1:$port/metrics")
 applied=$(awk '$1 == "urbantoll_trench_epochs_total{state=\"applied\"}" {print $2}' <<< "$metrics")
 [ "${applied:-0}" -gt 0 ] && ok "/metrics: $applied epochs through the trench" || bad "/metrics: no trench epochs"

@@ -1,5 +1,6 @@
 # Sourced by the end-to-end scripts: check reporting (ok / bad, which sets fail=1), a free loopback
-# port, and a bounded stop of a server process (SIGTERM, then SIGKILL).
+# port, a bounded stop of a server process (SIGTERM, then SIGKILL), and the comparison of two fixes
+# CSVs (offline solve against the fixes a replay received over DDS).
 fail=0
 ok() { echo "  ok   $1"; }
 bad() { echo "  FAIL $1"; fail=1; }
@@ -24,4 +25,27 @@ stop_bounded() {
   local rc=0
   wait "$pid" 2> /dev/null || rc=$?
   return "$rc"
+}
+
+# same_fixes A.csv B.csv: same rows (week, tow, status, whether positioned) and positions to 1 mm;
+# prints the first differing rows and fails otherwise.
+same_fixes() {
+  python3 - "$1" "$2" << 'PY'
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1])))
+b = list(csv.DictReader(open(sys.argv[2])))
+if len(a) != len(b):
+    sys.exit(f"    {len(a)} solve rows, {len(b)} replay rows")
+diff = 0
+for i, (r, s) in enumerate(zip(a, b)):
+    same = r["week"] == s["week"] and r["tow"] == s["tow"] and r["status"] == s["status"] and bool(r["x"]) == bool(s["x"])
+    if same and r["x"]:
+        same = max(abs(float(r[k]) - float(s[k])) for k in "xyz") <= 1e-3
+    if not same:
+        if diff < 3:
+            print(f"    row {i + 2}: solve {r['tow']} {r['status']} {r['x']} | replay {s['tow']} {s['status']} {s['x']}")
+        diff += 1
+if diff:
+    sys.exit(f"    {diff} of {len(a)} rows differ")
+PY
 }

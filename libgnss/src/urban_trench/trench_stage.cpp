@@ -6,7 +6,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "gnss/core/constants.hpp"
 #include "gnss/frames/frames.hpp"
 #include "gnss/solver/measurement_model.hpp"
 #include "gnss/solver/wls.hpp"
@@ -50,17 +49,6 @@ double lateral_for_heading(const StreetSection& s, const Eigen::Vector2d* headin
     *reversed = heading_en->dot(along) < 0.0;
   }
   return *reversed ? s.lateral_min_p + s.lateral_max_p - s.lateral_p : s.lateral_p;
-}
-
-/// ECEF -> ENU at a position, with Bowring's one-step latitude (sub-millimetre at the ground: the
-/// up direction to 1e-9 rad), several times cheaper than the exact geodetic conversion.
-Eigen::Matrix3d local_rotation(const Eigen::Vector3d& x) {
-  const double a = kWgs84A_m, f = kWgs84F, b = a * (1.0 - f), e2 = f * (2.0 - f), ep2 = e2 / (1.0 - e2);
-  const double p = std::hypot(x.x(), x.y());
-  const double theta = std::atan2(x.z() * a, p * b);
-  const double st = std::sin(theta), ct = std::cos(theta);
-  const double lat = std::atan2(x.z() + ep2 * b * st * st * st, p - e2 * a * ct * ct * ct);
-  return ecef_to_enu_rotation(lat, std::atan2(x.y(), x.x()));
 }
 
 void count(const TrenchSats& sats, TrenchSummary& out) {
@@ -116,7 +104,8 @@ TrenchSummary TrenchStage::apply(const MeasurementSet& in, const Eigen::Vector3d
   const StreetSection& sec = *match.section;
   levels_.cn0_ref_dbhz = wls.cn0_ref_dbhz;
   // Step 1: every satellite's azimuth and elevation at the prior.
-  const Eigen::Matrix3d to_enu = local_rotation(prior_m);  // once per epoch
+  const Geodetic g = ecef_to_geodetic(prior_m);
+  const Eigen::Matrix3d to_enu = ecef_to_enu_rotation(g.lat_rad, g.lon_rad);  // once per epoch
   for (const Measurement& m : in) {
     TrenchSat t;
     const AzEl ae = azimuth_elevation(to_enu, (m.sat_position_m - prior_m).normalized());
