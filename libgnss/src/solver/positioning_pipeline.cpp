@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "gnss/atmosphere/troposphere.hpp"
+#include "gnss/map_aided/road_fix.hpp"
 #include "gnss/solver/measurement_model.hpp"
 #include "gnss/solver/wls.hpp"
 #include "gnss/urban_trench/trench_protection.hpp"
@@ -17,7 +18,7 @@ std::string PipelineOptions::validate() const {
   if (build.system_mask == 0) return "no constellation selected";
   if (!(build.min_range_m < build.max_range_m)) return "min_range_m must be below max_range_m";
   for (const std::string& e : {wls.validate(), cn0_reference.validate(), fde.validate(), consensus.validate(),
-                               tracking.validate(), trench.validate()})
+                               tracking.validate(), trench.validate(), map_aided.validate()})
     if (!e.empty()) return e;
   return {};
 }
@@ -58,7 +59,8 @@ PositioningPipeline::PositioningPipeline(PipelineOptions options,
       estimator_(make_estimator(options_, thresholds_)),
       cn0_(options_.cn0_reference, options_.wls.cn0_ref_dbhz),
       epoch_wls_(options_.wls),
-      trench_(options_.trench) {}
+      trench_(options_.trench),
+      map_(options_.map_aided, options_.trench) {}
 
 Fix PositioningPipeline::rejected(const ObsEpoch& epoch, EpochOrder::Verdict verdict) const {
   Fix fix;
@@ -102,32 +104,41 @@ Fix PositioningPipeline::solve_measurements(const MeasurementSet& ms, const GpsT
   const bool own_bds = options_.wls.beidou_klobuchar.valid || !context.nav;
   epoch_wls_.gps_klobuchar = own_gps ? options_.wls.gps_klobuchar : context.nav->gps_klobuchar;
   epoch_wls_.beidou_klobuchar = own_bds ? options_.wls.beidou_klobuchar : context.nav->beidou_klobuchar;
-  // Urban Trench stage (when the context gives sections): the estimator sees what it leaves.
+  // Map-aided positioning (when the context gives roads), else the Urban Trench stage alone
+  // (when it gives sections): the estimator sees the set they leave.
   const MeasurementSet* set = &ms;
   TrenchSummary trench;
-  if (context.sections) {
+  RoadMatch road;
+  RoadConstraint constraint;
+  if (context.roads) {
+    road = match_road(ms, time, doy, context, set, trench);
+    if (road.state == RoadState::Matched) constraint = map_.constraint();
+  } else if (context.sections) {
     const Eigen::Vector3d prior = trench_prior(ms, time, doy);
+    Eigen::Vector2d h;
+    const bool moving = heading(h);
     if (prior.isZero()) {
       trench.state = TrenchState::NoPrior;
     } else {
-      Eigen::Vector2d heading;
-      const bool moving = have_velocity_ && velocity_en_mps_.norm() >= options_.trench.min_heading_speed_mps;
-      if (moving) heading = velocity_en_mps_.normalized();
-      trench = trench_.apply(ms, prior, moving ? &heading : nullptr, *context.sections, epoch_wls_,
-                             time.tow_s(), doy, trench_ms_);
+      trench = trench_.apply(ms, prior, moving ? &h : nullptr, *context.sections, epoch_wls_, time.tow_s(),
+                             doy, trench_ms_);
       if (trench.state == TrenchState::Applied) set = &trench_ms_;
     }
   }
   Fix fix;
-  const Estimate e = estimator_->estimate(EpochInput{*set, time, doy, epoch_wls_, seed_m_, nullptr}, fix);
+  EpochInput in{*set, time, doy, epoch_wls_, seed_m_, nullptr};
+  if (road.state == RoadState::Matched) in.road = &constraint;
+  const Estimate e = estimator_->estimate(in, fix);
   if (e.seeds_next_epoch) seed_m_ = e.single_epoch.position_m;
   fix.mode = options_.mode;
   fix.trench = trench;
+  fix.road = road;
+  if (road.state == RoadState::Matched) finish_road(ms, fix);
   if (trench.state == TrenchState::Applied) {
     annotate_trench(ms, time, doy, fix);
     if (fix.has_position()) {
       const TrenchProtection pl = trench_protection_level(
-          trench_ms_, trench_.sats(), trench.width_m, epoch_wls_, time.tow_s(), doy, fix.position_m,
+          *set, trench_.sats(), trench.width_m, epoch_wls_, time.tow_s(), doy, fix.position_m,
           thresholds_->horizontal_multiplier(), thresholds_->vertical_multiplier());
       fix.trench.hpl_m = pl.hpl_m;
       fix.trench.vpl_m = pl.vpl_m;
@@ -150,6 +161,55 @@ Eigen::Vector3d PositioningPipeline::trench_prior(const MeasurementSet& ms, cons
   }
   const WlsSolution sol = solve_wls(ms, epoch_wls_, time.tow_s(), doy, seed_m_);
   return sol.valid ? sol.position_m : Eigen::Vector3d::Zero();
+}
+
+bool PositioningPipeline::heading(Eigen::Vector2d& out) const {
+  if (!have_velocity_ || velocity_en_mps_.norm() < options_.trench.min_heading_speed_mps) return false;
+  out = velocity_en_mps_.normalized();
+  return true;
+}
+
+RoadMatch PositioningPipeline::match_road(const MeasurementSet& ms, const GpsTime& time, double doy,
+                                          const SolveContext& context, const MeasurementSet*& set,
+                                          TrenchSummary& trench) {
+  RoadMatch road;
+  road.method = options_.map_aided.method;
+  const Eigen::Vector3d prior = trench_prior(ms, time, doy);
+  if (prior.isZero()) {
+    road.state = RoadState::NoPrior;
+    if (context.sections) trench.state = TrenchState::NoPrior;
+    return road;
+  }
+  Eigen::Vector2d h;
+  const bool moving = heading(h);
+  const double time_s = time.week() * 604800.0 + time.tow_s();
+  road = map_.apply(ms, prior, moving ? &h : nullptr, time_s, *context.roads, context.sections, trench_,
+                    epoch_wls_, time.tow_s(), doy);
+  if (road.state == RoadState::Matched && map_.chosen_trench().state == TrenchState::Applied) {
+    trench = map_.chosen_trench();
+    set = &map_.chosen_set();
+  } else if (road.state != RoadState::Matched && context.sections) {
+    // No road chosen: the trench at the prior, as without roads.
+    trench = trench_.apply(ms, prior, moving ? &h : nullptr, *context.sections, epoch_wls_, time.tow_s(), doy,
+                           trench_ms_);
+    if (trench.state == TrenchState::Applied) set = &trench_ms_;
+  } else if (context.sections) {
+    trench.state = TrenchState::NoSection;
+  }
+  return road;
+}
+
+void PositioningPipeline::finish_road(const MeasurementSet& ms, Fix& fix) {
+  // Track keeps its filter (the road entered it as an observation); the single-epoch modes, and
+  // Track when it has nothing this epoch (too few satellites for it), take the road solution.
+  const CandidateSolution& chosen = map_.chosen();
+  const bool from_filter =
+      options_.mode == SolveMode::Track && fix.has_position() && fix.velocity_mps.squaredNorm() > 0.0;
+  if (!from_filter) adopt_road_solution(chosen.solution, ms, *thresholds_, fix);
+  const RoadProjection p = map_.locate(fix.position_m);
+  fix.road.along_m = p.along_m;
+  fix.road.lateral_m = p.lateral_m;
+  map_.learn_height(fix.position_m, fix.status == FixStatus::Valid || fix.status == FixStatus::Excluded);
 }
 
 void PositioningPipeline::remember_fix(const Fix& fix) {

@@ -97,6 +97,7 @@ Estimate TrackingEstimator::estimate(const EpochInput& in, Fix& fix) {
     start(e.single_epoch, in.time, trusted);
     return e;
   }
+  if (in.road) filter_.constrain(*in.road);
   apply_filter(in.measurements, u, fix);
   return e;
 }

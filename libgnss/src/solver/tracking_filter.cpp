@@ -306,4 +306,18 @@ TrackingUpdate TrackingFilter::update(const GpsTime& t, const MeasurementSet& ms
   return out;
 }
 
+void TrackingFilter::constrain(const RoadConstraint& road) {
+  if (!initialized_) return;
+  // A scalar Kalman update: z = n . (point - x), H = [n^T 0 ...].
+  const Eigen::Vector3d& n = road.normal_ecef;
+  const double z = n.dot(road.point_m - x_.head<3>());
+  const Eigen::Matrix<double, kStates, 1> ph = p_.leftCols<3>() * n;
+  const double s = n.dot(ph.head<3>()) + road.sigma_m * road.sigma_m;
+  if (!(s > 0.0) || !std::isfinite(z)) return;
+  const Eigen::Matrix<double, kStates, 1> k = ph / s;
+  x_ += k * z;
+  p_ -= k * ph.transpose();
+  p_ = 0.5 * (p_ + p_.transpose());
+}
+
 }  // namespace urbantoll::gnss

@@ -94,13 +94,22 @@ TrenchSummary TrenchStage::apply(const MeasurementSet& in, const Eigen::Vector3d
                                  const Eigen::Vector2d* heading_en, const StreetSectionSource& sections,
                                  const WlsOptions& wls, double gps_tow_s, double day_of_year,
                                  MeasurementSet& out) {
-  TrenchSummary summary;
-  sats_.clear();
   const SectionMatch match = sections.section_at(prior_m);
   if (!match.section) {
+    sats_.clear();
+    TrenchSummary summary;
     summary.state = TrenchState::NoSection;  // the caller keeps its own set (out is untouched)
     return summary;
   }
+  return apply_in(match, in, prior_m, heading_en, wls, gps_tow_s, day_of_year, out, true);
+}
+
+TrenchSummary TrenchStage::apply_in(const SectionMatch& match, const MeasurementSet& in,
+                                    const Eigen::Vector3d& prior_m, const Eigen::Vector2d* heading_en,
+                                    const WlsOptions& wls, double gps_tow_s, double day_of_year,
+                                    MeasurementSet& out, bool learn_levels) {
+  TrenchSummary summary;
+  sats_.clear();
   const StreetSection& sec = *match.section;
   levels_.cn0_ref_dbhz = wls.cn0_ref_dbhz;
   // Step 1: every satellite's azimuth and elevation at the prior.
@@ -134,7 +143,7 @@ TrenchSummary TrenchStage::apply(const MeasurementSet& in, const Eigen::Vector3d
   // Step 3: classify at P and apply the policy.
   classify_satellites(sec, p, sats_);
   apply_nlos_policy(options_.correction, sec, p, levels_, in, sats_, out);
-  update_los_law(in);
+  if (learn_levels) update_los_law(in);
   summary.state = TrenchState::Applied;
   summary.section = sec.index;
   summary.lateral_p = p;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "gnss/map_aided/road_constraint.hpp"
 #include "gnss/solver/fix.hpp"
 #include "gnss/solver/measurement.hpp"
 #include "gnss/solver/wls.hpp"
@@ -21,6 +22,9 @@ struct EpochInput {
   /// When set, a single-epoch estimator copies the per-measurement models of its all-satellite
   /// solution here (atmosphere, sigma, mask: what the tracking filter updates with).
   MeasurementResults* reference_models = nullptr;
+  /// The road the map-aided stage chose (null: none). Track applies it to its filter; the
+  /// single-epoch estimators ignore it (the pipeline adopts the road solution instead).
+  const RoadConstraint* road = nullptr;
 };
 
 /// What an estimate leaves besides the fix: the single-epoch solution behind it.

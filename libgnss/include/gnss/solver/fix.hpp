@@ -8,6 +8,7 @@
 #include <string>
 
 #include "gnss/frames/frames.hpp"
+#include "gnss/map_aided/road_match.hpp"
 #include "gnss/solver/wls.hpp"
 #include "gnss/time/gnss_time.hpp"
 #include "gnss/urban_trench/trench_stage.hpp"
@@ -91,6 +92,7 @@ struct Fix {
   int iterations = 0;
   StaticVector<SatResult, kMaxSatsPerEpoch> sat_results;  // usable satellites, in input order
   TrenchSummary trench;  // what the Urban Trench stage did (state Off without sections)
+  RoadMatch road;        // what map-aided positioning did (state Off without roads)
 
   bool has_position() const { return status != FixStatus::None && status != FixStatus::Rejected; }
 };

@@ -7,6 +7,7 @@
 
 #include "gnss/ephemeris/nav_store.hpp"
 #include "gnss/integrity/thresholds.hpp"
+#include "gnss/map_aided/map_aided_stage.hpp"
 #include "gnss/obs/observation.hpp"
 #include "gnss/solver/cn0_reference.hpp"
 #include "gnss/solver/consensus_estimator.hpp"
@@ -33,7 +34,8 @@ struct PipelineOptions {
   WlsFdeOptions fde;  // Spp/Raim, and the check of Robust's consensus set (exclude is set by the mode)
   ConsensusOptions consensus;  // Robust, and Track's single-epoch estimator
   TrackingEstimatorOptions tracking;
-  TrenchOptions trench;  // used when a call's context gives street sections
+  TrenchOptions trench;       // used when a call's context gives street sections
+  MapAidedOptions map_aided;  // used when a call's context gives roads
 
   /// Empty when every option is usable; otherwise a readable message naming the bad option.
   std::string validate() const;
@@ -44,6 +46,8 @@ struct SolveContext {
   const NavStore* nav = nullptr;  // ephemeris snapshot; null for pre-positioned input (smartLoc)
   /// Urban Trench street sections (docs/urban-trench.md); null = no trench stage.
   const StreetSectionSource* sections = nullptr;
+  /// Road segments for map-aided positioning (docs/map-matching.md); null = none.
+  const RoadCandidates* roads = nullptr;
 };
 
 /// The estimator of `options.mode`, with its single-epoch estimator for Track.
@@ -78,6 +82,12 @@ class PositioningPipeline {
   Eigen::Vector3d trench_prior(const MeasurementSet& ms, const GpsTime& time, double doy) const;
   void annotate_trench(const MeasurementSet& ms, const GpsTime& time, double doy, Fix& fix) const;
   void remember_fix(const Fix& fix);
+  /// The epoch's prior and the direction of travel (for the trench and the road cache).
+  bool heading(Eigen::Vector2d& out) const;
+  /// Map-aided: the road cache solved and a segment chosen; the estimator's set and constraint.
+  RoadMatch match_road(const MeasurementSet& ms, const GpsTime& time, double doy, const SolveContext& context,
+                       const MeasurementSet*& set, TrenchSummary& trench);
+  void finish_road(const MeasurementSet& ms, Fix& fix);
 
   PipelineOptions options_;
   std::shared_ptr<const IntegrityThresholds> thresholds_;
@@ -88,6 +98,7 @@ class PositioningPipeline {
   WlsOptions epoch_wls_;  // this epoch's model: options_.wls + adapted C/N0 reference + Klobuchar
   Eigen::Vector3d seed_m_{0, 0, 0};
   TrenchStage trench_;
+  MapAidedStage map_;
   MeasurementSet trench_ms_;  // the set the trench leaves for the estimator
   // The previous fix, as the trench's prior and heading.
   bool have_last_fix_ = false;

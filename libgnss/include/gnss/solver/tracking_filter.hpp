@@ -7,6 +7,7 @@
 #include <string>
 
 #include "gnss/integrity/thresholds.hpp"
+#include "gnss/map_aided/road_constraint.hpp"
 #include "gnss/solver/measurement.hpp"
 #include "gnss/solver/wls.hpp"
 #include "gnss/time/gnss_time.hpp"
@@ -63,6 +64,10 @@ class TrackingFilter {
   /// and sigmas per measurement (from a WLS solution on the same set, aligned with `ms`).
   TrackingUpdate update(const GpsTime& t, const MeasurementSet& ms, const MeasurementResults& models,
                         const WlsOptions& wls, const IntegrityThresholds& thresholds);
+
+  /// Updates the estimate with the road as an observation (after update()): the position's
+  /// component along the plane's normal is pulled to the plane, to the constraint's sigma.
+  void constrain(const RoadConstraint& road);
 
   Eigen::Vector3d position_m() const { return x_.head<3>(); }
   Eigen::Vector3d velocity_mps() const { return x_.segment<3>(3); }

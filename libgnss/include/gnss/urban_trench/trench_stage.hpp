@@ -67,6 +67,14 @@ class TrenchStage {
                       const Eigen::Vector2d* heading_en, const StreetSectionSource& sections,
                       const WlsOptions& wls, double gps_tow_s, double day_of_year, MeasurementSet& out);
 
+  /// The same in a section the caller found (`match.section` not null): the map-aided stage gives
+  /// each candidate segment its own. `learn_levels` false leaves the receiver's LOS C/N0 law as it
+  /// is (trial applies); learn_levels() updates it from the last apply.
+  TrenchSummary apply_in(const SectionMatch& match, const MeasurementSet& in, const Eigen::Vector3d& prior_m,
+                         const Eigen::Vector2d* heading_en, const WlsOptions& wls, double gps_tow_s,
+                         double day_of_year, MeasurementSet& out, bool learn_levels = true);
+  void learn_levels(const MeasurementSet& in) { update_los_law(in); }
+
   /// Per satellite of the last apply's `in` (same order).
   const TrenchSats& sats() const { return sats_; }
   const TrenchOptions& options() const { return options_; }

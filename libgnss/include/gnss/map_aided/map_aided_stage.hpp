@@ -1,0 +1,111 @@
+// Map-aided positioning as a stage of the pipeline (Fouque & Bonnifait): the road cache around the
+// prior, each candidate's own trench and constrained solution, then the segment chosen over time.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "gnss/map_aided/road_candidates.hpp"
+#include "gnss/map_aided/road_constraint.hpp"
+#include "gnss/map_aided/road_match.hpp"
+#include "gnss/map_aided/road_selection.hpp"
+#include "gnss/map_aided/segment_decoder.hpp"
+#include "gnss/solver/measurement.hpp"
+#include "gnss/solver/wls_options.hpp"
+#include "gnss/urban_trench/trench_stage.hpp"
+
+namespace urbantoll::gnss {
+
+enum class RoadSelectionRule : std::uint8_t {
+  Residual,  // the paper's §4: smallest residual among the valid candidates, connected ones first
+  Decoder,   // the segment sequence decoded online (segment_decoder.hpp)
+};
+const char* to_string(RoadSelectionRule r);
+RoadSelectionRule road_selection_from_string(const std::string& s);  // residual|decoder
+
+struct MapAidedOptions {
+  RoadMethod method = RoadMethod::UnknownElimination;
+  RoadSelectionRule selection = RoadSelectionRule::Decoder;
+  /// The road cache: segments within this of the prior. A prior from the filter is good to a few
+  /// metres, one from an urban single-epoch fix to tens: 40 m keeps the true road in the cache.
+  double candidate_radius_m = 40.0;
+  int max_candidates = 10;  // at most kMaxRoadCandidates
+  RoadValidityOptions validity;
+  SegmentDecoderOptions decoder;
+  /// Antenna above the road surface (a car roof): the first guess of the height offset.
+  double antenna_height_m = 1.5;
+  /// Once this many redundant matched fixes have taught the vehicle's height above the nominal
+  /// road surface (OSM has no heights), candidates must lie within learned_height_tolerance_m of
+  /// it: 6 m is 3 sigma of a filtered urban vertical error.
+  int height_learned_after = 20;
+  double learned_height_tolerance_m = 6.0;
+  double height_learning_gain = 0.05;  // exponential smoothing over ~20 fixes
+  /// Two-way roads: the vehicle keeps to its own half, centred this fraction of the half width
+  /// right (drive_on_right) or left of the centre line in its direction of travel. One-way
+  /// roads and unknown headings: the centre line.
+  double lane_offset_fraction = 0.5;
+  bool drive_on_right = true;
+  /// "Connected to the previous segment" (§4.3): reachable from the previous fix within this.
+  double connect_reach_m = 30.0;
+  /// Classify and correct the satellites in each candidate's own street section (when sections
+  /// are known) rather than in the section at the prior.
+  bool trench_per_candidate = true;
+  std::string validate() const;  // empty when usable
+};
+
+class MapAidedStage {
+ public:
+  MapAidedStage(MapAidedOptions options, TrenchOptions trench);  // throws std::invalid_argument
+
+  /// One epoch: candidates around `prior_m`, solved and selected. `sections` (may be null) gives
+  /// street sections when the roads do not; `trench` is the pipeline's stage (its LOS law is
+  /// learned once, from the chosen candidate). Allocation-free.
+  RoadMatch apply(const MeasurementSet& ms, const Eigen::Vector3d& prior_m, const Eigen::Vector2d* heading_en,
+                  double time_s, const RoadCandidates& roads, const StreetSectionSource* sections,
+                  TrenchStage& trench, const WlsOptions& wls, double gps_tow_s, double day_of_year);
+
+  /// After a Matched apply: the chosen candidate, the set its trench left (or the input set) and
+  /// whether its trench applied.
+  const CandidateSolution& chosen() const { return candidates_[chosen_]; }
+  const MeasurementSet& chosen_set() const { return chosen_set_; }
+  const TrenchSummary& chosen_trench() const { return chosen_trench_; }
+  RoadConstraint constraint() const;
+  /// The fix's place on the chosen segment (along, lateral), from its final ECEF position.
+  RoadProjection locate(const Eigen::Vector3d& fix_m) const;
+  /// Learns the vehicle's height above the nominal road from a final fix on the chosen segment.
+  void learn_height(const Eigen::Vector3d& fix_m, bool redundant);
+  const CandidateSolutions& candidates() const { return candidates_; }
+  const MapAidedOptions& options() const { return options_; }
+
+ private:
+  double lateral_offset_m(const RoadPlane& plane, const Eigen::Vector2d* heading_en) const;
+  SectionMatch section_for(const RoadPlane& plane, double along_m, const RoadCandidates& roads,
+                           const StreetSectionSource* sections) const;
+  void solve_candidate(const MeasurementSet& ms, const Eigen::Vector2d* heading_en,
+                       const RoadCandidates& roads, const StreetSectionSource* sections, TrenchStage& trench,
+                       const WlsOptions& wls, double gps_tow_s, double day_of_year, CandidateSolution& c);
+  void mark_connected(const RoadCandidates& roads);
+  void keep_chosen(const MeasurementSet& ms, const Eigen::Vector2d* heading_en, const RoadCandidates& roads,
+                   const StreetSectionSource* sections, TrenchStage& trench, const WlsOptions& wls,
+                   double gps_tow_s, double day_of_year);
+
+  MapAidedOptions options_;
+  SegmentDecoder decoder_;
+  std::array<RoadCandidate, kMaxRoadCandidates> found_{};
+  CandidateSolutions candidates_;
+  LocalTangentFrame frame_;
+  Eigen::Vector3d prior_enu_{0, 0, 0};
+  RoadObservations base_, trial_;
+  MeasurementSet trench_set_, chosen_set_;
+  TrenchSummary chosen_trench_;
+  int chosen_ = -1;
+  // The previous epoch's choice (the paper's connectivity preference).
+  bool have_previous_ = false;
+  RoadPosition previous_;
+  // The vehicle's height above the nominal road surface, learned.
+  double height_offset_m_;
+  int height_samples_ = 0;
+};
+
+}  // namespace urbantoll::gnss

@@ -1,0 +1,18 @@
+// A road-constrained solution made the epoch's fix: position, clocks, status from its own
+// consistency test, per-satellite residuals (as a single-epoch estimator would have left them).
+#pragma once
+
+#include "gnss/integrity/thresholds.hpp"
+#include "gnss/map_aided/road_solution.hpp"
+#include "gnss/solver/fix.hpp"
+#include "gnss/solver/measurement.hpp"
+
+namespace urbantoll::gnss {
+
+/// Overwrites `fix`'s position, clocks, status, protection levels and the residuals of its
+/// satellites with `sol`'s (`ms`: the set `sol` was solved on, before any trench). Satellite rows
+/// are added when the estimator left none (too few satellites for it).
+void adopt_road_solution(const RoadSolution& sol, const MeasurementSet& ms,
+                         const IntegrityThresholds& thresholds, Fix& fix);
+
+}  // namespace urbantoll::gnss
