@@ -15,7 +15,7 @@ using gnss::kRadToDeg;
 
 const char* fix_csv_header() {
   return "week,tow,x,y,z,lat,lon,h,nsat,mode,status,hpl,vpl,nsat_in,excluded,gdop,hdop,vdop,clock_m,"
-         "test,threshold,excluded_sats,nlos,corr_m,tpl_h,tpl_v";
+         "test,threshold,excluded_sats,nlos,corr_m,tpl_h,tpl_v,segment,along_m,lateral_m,road_margin";
 }
 
 void FixWriter::Closer::operator()(std::FILE* f) const {
@@ -118,6 +118,11 @@ void FixWriter::write(const gnss::Fix& f) {
                  f.gps_time_valid ? f.time.tow_s() : f.stamp_s, f.satellites_used, gnss::to_string(f.mode),
                  gnss::to_string(f.status));
     if (checked) std::fprintf(out, ",\"hpl\":%.2f,\"vpl\":%.2f", f.hpl_m, f.vpl_m);
+    if (f.road.state == gnss::RoadState::Matched && segment_names_) {
+      const std::string_view seg = segment_names_(f.road.key);
+      std::fprintf(out, ",\"segment\":\"%.*s\",\"along_m\":%.2f,\"lateral_m\":%.2f", static_cast<int>(seg.size()),
+                   seg.data(), f.road.along_m, f.road.lateral_m);
+    }
     std::fprintf(out, ",\"excluded\":\"%s\"}}", excluded.c_str());
     first_ = false;
     return;
@@ -174,6 +179,17 @@ void FixWriter::write(const gnss::Fix& f) {
     } else {
       l.empty(2);
     }
+  } else {
+    l.empty(4);
+  }
+  if (f.road.state == gnss::RoadState::Matched && segment_names_) {
+    l.text(segment_names_(f.road.key));
+    l.fixed(f.road.along_m, 2);
+    l.fixed(f.road.lateral_m, 2);
+    if (std::isfinite(f.road.margin))
+      l.fixed(f.road.margin, 3);
+    else
+      l.text("inf");
   } else {
     l.empty(4);
   }

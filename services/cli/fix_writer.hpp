@@ -2,9 +2,12 @@
 // One row / feature per input epoch; an epoch without a fix keeps its row with empty coordinates.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "gnss/solver/position_engine.hpp"
 
@@ -17,6 +20,10 @@ class FixWriter {
   ~FixWriter();
   FixWriter(const FixWriter&) = delete;
   FixWriter& operator=(const FixWriter&) = delete;
+
+  /// Names the road segments of map-aided fixes (gnss's RoadMatch::key -> "<way>:<k>").
+  using SegmentNames = std::function<std::string_view(std::uint32_t key)>;
+  void set_segment_names(SegmentNames names) { segment_names_ = std::move(names); }
 
   void write(const gnss::Fix& fix);
   /// Completes the file (GeoJSON closing brackets) and reports write errors as exceptions.
@@ -32,6 +39,7 @@ class FixWriter {
   bool closed_ = false;
   bool is_stdout_ = false;
   std::string path_;
+  SegmentNames segment_names_;
 };
 
 /// The CSV header line (without newline).

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "common/positioning_settings.hpp"
 #include "common/split_list.hpp"
+#include "common/road_map.hpp"
 #include "common/trench_sections.hpp"
 #include "fix_writer.hpp"
 #include "gnss/core/constants.hpp"
@@ -99,18 +100,27 @@ int run_solve(const SolveArgs& a) {
     for (const auto& f : split_commas(a.nav)) gnss::read_rinex_nav(f, nav);
     nav.finalize();
   }
-  std::unique_ptr<trench::SectionIndex> sections;
+  std::shared_ptr<const trench::SectionIndex> sections;
   if (!a.positioning.trench.empty()) {
     std::string summary;
     sections = service::load_trench_sections(a.positioning.trench, &summary);
     if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
   }
-  const gnss::SolveContext context{smartloc ? nullptr : &nav, sections.get()};
+  std::unique_ptr<map::RoadNetwork> roads;
+  if (!a.positioning.roads.empty()) {
+    std::string summary;
+    roads = service::load_road_network(a.positioning.roads, sections, &summary);
+    if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
+  }
+  const gnss::SolveContext context{smartloc ? nullptr : &nav, sections.get(), roads.get()};
   FixWriter writer(a.out);
+  if (roads)
+    writer.set_segment_names([&roads](std::uint32_t key) -> std::string_view { return roads->segment(key).id; });
   ResidualWriter residuals(a.residuals);
   const std::uint64_t total = std::filesystem::file_size(a.obs);
   ProgressBar bar("solve", total);
   std::map<gnss::FixStatus, long> by_status;
+  std::map<gnss::RoadState, long> by_road;
   std::map<gnss::FixReason, long> no_fix_by_reason;
   long epochs = 0;
   gnss::ObsEpoch epoch;
@@ -119,6 +129,7 @@ int run_solve(const SolveArgs& a) {
     writer.write(fix);
     residuals.write(fix);
     ++by_status[fix.status];
+    ++by_road[fix.road.state];
     if (fix.status == gnss::FixStatus::None) ++no_fix_by_reason[fix.reason];
     ++epochs;
     bar.update(bytes);
@@ -146,6 +157,11 @@ int run_solve(const SolveArgs& a) {
                  "order %ld\n",
                  c.input, c.no_ephemeris, c.bad_range, pipeline.duplicate_epochs(),
                  pipeline.out_of_order_epochs());
+    if (roads) {
+      std::fputs("solve: map-aided epochs:", stderr);
+      for (const auto& [s, n] : by_road) std::fprintf(stderr, " %s=%ld", gnss::to_string(s), n);
+      std::fputc('\n', stderr);
+    }
     if (!no_fix_by_reason.empty()) {
       std::fputs("solve: epochs without a position:", stderr);
       const char* sep = " ";

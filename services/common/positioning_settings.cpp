@@ -48,6 +48,13 @@ gnss::PipelineOptions to_pipeline_options(const PositioningSettings& a) {
   o.trench.correction.fill = gnss::mixed_fill_from_string(a.trench_fill);
   o.trench.lateral_hypotheses = a.trench_hypotheses;
   o.trench.correction.max_reflections = a.trench_max_reflections;
+  o.map_aided.method = gnss::road_method_from_string(a.road_method);
+  o.map_aided.selection = gnss::road_selection_from_string(a.road_selection);
+  o.map_aided.candidate_radius_m = a.road_radius_m;
+  o.map_aided.max_candidates = a.road_candidates;
+  if (a.drive_side != "right" && a.drive_side != "left")
+    throw std::invalid_argument("unknown drive-side '" + a.drive_side + "' (right|left)");
+  o.map_aided.drive_on_right = a.drive_side == "right";
   if (const std::string why = o.validate(); !why.empty()) throw std::invalid_argument(why);
   return o;
 }

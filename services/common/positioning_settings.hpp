@@ -31,6 +31,13 @@ struct PositioningSettings {
   std::string trench_fill = gnss::to_string(gnss::NlosCorrectionOptions{}.fill);
   int trench_hypotheses = gnss::TrenchOptions{}.lateral_hypotheses;
   int trench_max_reflections = gnss::NlosCorrectionOptions{}.max_reflections;
+  // Map-aided positioning (docs/map-matching.md): the roads file is loaded by the command.
+  std::string roads;  // .osm / .osm.pbf / roads.geojson; empty = no map aiding
+  std::string road_method = gnss::to_string(gnss::MapAidedOptions{}.method);
+  std::string road_selection = gnss::to_string(gnss::MapAidedOptions{}.selection);
+  double road_radius_m = gnss::MapAidedOptions{}.candidate_radius_m;
+  int road_candidates = gnss::MapAidedOptions{}.max_candidates;
+  std::string drive_side = gnss::MapAidedOptions{}.drive_on_right ? "right" : "left";
 };
 
 /// Maps the settings onto the pipeline's options; throws std::invalid_argument for a name that is
@@ -79,6 +86,20 @@ std::vector<Option<Config>> positioning_options(Access access) {
       option<Config, int>("trench-max-reflections",
                           "With --nlos correct: NLOS ranges of more reflections are dropped, not corrected",
                           field(&S::trench_max_reflections)),
+      option<Config, std::string>("roads", "Road map for map-aided positioning: .osm, .osm.pbf or roads GeoJSON",
+                                  field(&S::roads)),
+      option<Config, std::string>("road-method",
+                                  "With --roads: elimination (3 satellites suffice) | fusion (road plane as an observation)",
+                                  field(&S::road_method)),
+      option<Config, std::string>("road-selection",
+                                  "With --roads: decoder (segment sequence over time) | residual (the paper, per epoch)",
+                                  field(&S::road_selection)),
+      option<Config, double>("road-radius", "With --roads: candidate segments within this of the prior [m]",
+                             field(&S::road_radius_m)),
+      option<Config, int>("road-candidates", "With --roads: candidate segments per epoch at most",
+                          field(&S::road_candidates)),
+      option<Config, std::string>("drive-side", "With --roads: right | left (which half of a two-way road)",
+                                  field(&S::drive_side)),
   };
 }
 
