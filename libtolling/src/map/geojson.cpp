@@ -277,7 +277,8 @@ std::string roads_to_geojson(const CityMap& map) {
                           {"width_m", s.width_m},
                           {"lanes", s.lanes},
                           {"name", s.name},
-                          {"length_m", s.length_m}}}});
+                          {"length_m", s.length_m},
+                          {"height_m", map.origin.height_m}}}});
   }
   return collection(map, std::move(features)).dump();
 }

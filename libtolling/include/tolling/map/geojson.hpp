@@ -42,7 +42,7 @@ std::vector<Building> read_geojson_buildings(const std::string& path, const gnss
                                              GeoJsonReadReport* report = nullptr);
 
 /// One LineString per segment (from -> to), properties id, way_id, highway, oneway, width_m, lanes,
-/// name, length_m.
+/// name, length_m, height_m (the road surface's ellipsoidal height: the origin's, OSM has none).
 std::string roads_to_geojson(const CityMap& map);
 /// One Polygon per building (closed ring, counter-clockwise), properties id, height_m, height_source.
 std::string buildings_to_geojson(const CityMap& map);
