@@ -300,12 +300,17 @@ struct RoadNetwork::Impl {
       while (pos > 0 && better_candidate(d, key, out[pos - 1])) --pos;
       if (pos >= out.size()) return;  // the buffer is full of nearer ones
       const std::size_t last = std::min(n, out.size() - 1);
-      for (std::size_t i = last; i > pos; --i) out[i] = out[i - 1];
-      fill(key, d, out[pos]);
+      for (std::size_t i = last; i > pos; --i) {  // only the sort keys move; the rest is filled below
+        out[i].key = out[i - 1].key;
+        out[i].distance_m = out[i - 1].distance_m;
+      }
+      out[pos].key = key;
+      out[pos].distance_m = d;
       n = std::min(n + 1, out.size());
     };
     const BgBox box(BgPoint(q.x() - radius_m, q.y() - radius_m), BgPoint(q.x() + radius_m, q.y() + radius_m));
     tree.query(bgi::intersects(box), boost::make_function_output_iterator(visit));
+    for (std::size_t i = 0; i < n; ++i) fill(out[i].key, out[i].distance_m, out[i]);
     return static_cast<int>(n);
   }
 
