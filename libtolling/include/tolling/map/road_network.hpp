@@ -34,7 +34,7 @@ struct RoadNetworkOptions {
   /// route_distance_m with max_m below this is a few table look-ups; above it a bounded Dijkstra
   /// runs per call. 250 m covers what a solver asks between consecutive epochs (a vehicle at
   /// 50 m/s moves 50 m in 1 s, plus the candidate radius at both ends) with room to spare, and
-  /// costs about (nodes within 250 m by road) entries of 8 bytes per node (docs).
+  /// costs (nodes within 250 m by road) entries of 12 bytes per node (docs).
   double route_precompute_m = 250.0;
   /// Empty when valid, else what is wrong.
   std::string validate() const;
@@ -93,7 +93,7 @@ class RoadNetwork : public gnss::RoadCandidates {
   /// Throws std::invalid_argument when the table is longer than the map's segments.
   void set_segment_heights(std::span<const double> height_m);
   double segment_height_m(std::uint32_t key) const;
-  /// Node pairs held by the route table (its memory is about 8 bytes each).
+  /// Node pairs held by the route table (12 bytes each).
   std::size_t route_table_entries() const;
 
  private:
