@@ -356,6 +356,7 @@ TEST(RoadNetwork, SectionOnPicksTheExtentOrTheNearest) {
   set.sections.push_back(section("s:0", {in_set({0, 0}), in_set({40, 0})}, 0));
   set.sections.push_back(section("s:0", {in_set({100, 0}), in_set({40, 0})}, 1));  // drawn backwards
   set.sections.push_back(section("s:1", {in_set({100, 10}), in_set({100, 30})}, 2));
+  set.sections.push_back(section("s:1", {in_set({100, 20}), in_set({100, 50})}, 3));  // overlaps 2
   auto index = std::make_shared<const urbantoll::trench::SectionIndex>(set);
   const RoadNetwork net(map, {}, index);
   const auto width = [&](std::uint32_t key, double along) {
@@ -369,7 +370,9 @@ TEST(RoadNetwork, SectionOnPicksTheExtentOrTheNearest) {
   EXPECT_DOUBLE_EQ(width(0, 130.0), 21.0);  // past the end: the nearest
   EXPECT_DOUBLE_EQ(width(0, -5.0), 20.0);
   EXPECT_DOUBLE_EQ(width(1, 0.0), 22.0);
-  EXPECT_DOUBLE_EQ(width(1, 70.0), 22.0);
+  EXPECT_DOUBLE_EQ(width(1, 25.0), 22.0);  // in both: the lower index
+  EXPECT_DOUBLE_EQ(width(1, 40.0), 23.0);
+  EXPECT_DOUBLE_EQ(width(1, 70.0), 23.0);
   EXPECT_EQ(net.section_on(2, 0.0), nullptr);  // unknown key
 }
 
