@@ -120,8 +120,8 @@ void FixWriter::write(const gnss::Fix& f) {
     if (checked) std::fprintf(out, ",\"hpl\":%.2f,\"vpl\":%.2f", f.hpl_m, f.vpl_m);
     if (f.road.state == gnss::RoadState::Matched && segment_names_) {
       const std::string_view seg = segment_names_(f.road.key);
-      std::fprintf(out, ",\"segment\":\"%.*s\",\"along_m\":%.2f,\"lateral_m\":%.2f", static_cast<int>(seg.size()),
-                   seg.data(), f.road.along_m, f.road.lateral_m);
+      std::fprintf(out, ",\"segment\":\"%.*s\",\"along_m\":%.2f,\"lateral_m\":%.2f",
+                   static_cast<int>(seg.size()), seg.data(), f.road.along_m, f.road.lateral_m);
     }
     std::fprintf(out, ",\"excluded\":\"%s\"}}", excluded.c_str());
     first_ = false;

@@ -11,8 +11,8 @@
 
 #include "commands.hpp"
 #include "common/positioning_settings.hpp"
-#include "common/split_list.hpp"
 #include "common/road_map.hpp"
+#include "common/split_list.hpp"
 #include "common/trench_sections.hpp"
 #include "fix_writer.hpp"
 #include "gnss/core/constants.hpp"
@@ -115,7 +115,8 @@ int run_solve(const SolveArgs& a) {
   const gnss::SolveContext context{smartloc ? nullptr : &nav, sections.get(), roads.get()};
   FixWriter writer(a.out);
   if (roads)
-    writer.set_segment_names([&roads](std::uint32_t key) -> std::string_view { return roads->segment(key).id; });
+    writer.set_segment_names(
+        [&roads](std::uint32_t key) -> std::string_view { return roads->segment(key).id; });
   ResidualWriter residuals(a.residuals);
   const std::uint64_t total = std::filesystem::file_size(a.obs);
   ProgressBar bar("solve", total);

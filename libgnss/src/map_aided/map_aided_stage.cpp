@@ -46,8 +46,6 @@ std::string MapAidedOptions::validate() const {
   if (!std::isfinite(antenna_height_m)) return "map-aided antenna_height_m must be finite";
   if (height_learned_after < 1 || !(learned_height_tolerance_m > 0.0))
     return "map-aided height_learned_after must be >= 1 and learned_height_tolerance_m > 0";
-  if (!(height_learning_gain > 0.0 && height_learning_gain <= 1.0))
-    return "map-aided height_learning_gain must be in (0, 1]";
   if (!(lane_offset_fraction >= 0.0 && lane_offset_fraction <= 1.0))
     return "map-aided lane_offset_fraction must be in [0, 1]";
   if (!(connect_reach_m >= 0.0)) return "map-aided connect_reach_m must be >= 0";
@@ -55,7 +53,9 @@ std::string MapAidedOptions::validate() const {
 }
 
 MapAidedStage::MapAidedStage(MapAidedOptions options, TrenchOptions trench)
-    : options_(options), decoder_(options.decoder), height_offset_m_(options.antenna_height_m) {
+    : options_(options),
+      decoder_(options.decoder),
+      height_(options.antenna_height_m, options.height_learned_after) {
   if (const std::string e = options_.validate(); !e.empty()) throw std::invalid_argument(e);
   if (const std::string e = trench.validate(); !e.empty()) throw std::invalid_argument(e);
 }
@@ -138,17 +138,19 @@ RoadMatch MapAidedStage::apply(const MeasurementSet& ms, const Eigen::Vector3d& 
   prior_enu_ = Eigen::Vector3d::Zero();
   build_road_observations(ms, wls, gps_tow_s, day_of_year, prior_m, frame_, base_);
   // Step 2: one constrained solution per candidate, and its tests.
-  const double tolerance = height_samples_ >= options_.height_learned_after
-                               ? options_.learned_height_tolerance_m
-                               : options_.validity.height_tolerance_m;
+  const double tolerance =
+      height_.known() ? options_.learned_height_tolerance_m : options_.validity.height_tolerance_m;
+  bool off_height = false;
   for (int k = 0; k < found; ++k) {
     CandidateSolution c;
     c.plane = make_road_plane(found_[k], frame_);
     solve_candidate(ms, heading_en, roads, sections, trench, wls, gps_tow_s, day_of_year, c);
-    check_candidate(options_.validity, height_offset_m_, tolerance, c);
+    check_candidate(options_.validity, height_.offset_m(), tolerance, c);
+    off_height |= c.solution.valid && c.inside && !c.height_ok;
     candidates_.push_back(c);
     match.valid += c.valid;
   }
+  height_.note_epoch(off_height && match.valid == 0);
   mark_connected(roads);
   // Step 3: the choice.
   chosen_ = options_.selection == RoadSelectionRule::Decoder
@@ -206,16 +208,11 @@ RoadProjection MapAidedStage::locate(const Eigen::Vector3d& fix_m) const {
   return candidates_[chosen_].plane.project(frame_.enu(fix_m));
 }
 
-void MapAidedStage::learn_height(const Eigen::Vector3d& fix_m, bool redundant) {
-  if (chosen_ < 0 || !redundant) return;
+void MapAidedStage::learn_height(const Eigen::Vector3d& fix_m, bool well_determined) {
+  if (chosen_ < 0 || !well_determined) return;
   const CandidateSolution& c = candidates_[chosen_];
   const RoadProjection p = c.plane.project(frame_.enu(fix_m));
-  const double above = p.up_m - c.plane.surface_up_m(p.along_m);
-  if (!std::isfinite(above)) return;
-  const double g =
-      height_samples_ == 0 ? 1.0 : std::max(options_.height_learning_gain, 1.0 / (height_samples_ + 1));
-  height_offset_m_ += g * (above - height_offset_m_);
-  ++height_samples_;
+  height_.add(p.up_m - c.plane.surface_up_m(p.along_m));
 }
 
 }  // namespace urbantoll::gnss

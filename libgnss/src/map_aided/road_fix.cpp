@@ -38,7 +38,7 @@ void set_residuals(const RoadSolution& sol, const MeasurementSet& ms, Fix& fix) 
 }  // namespace
 
 void adopt_road_solution(const RoadSolution& sol, const MeasurementSet& ms,
-                         const IntegrityThresholds& thresholds, Fix& fix) {
+                         const IntegrityThresholds& thresholds, double elevation_mask_rad, Fix& fix) {
   fix.position_m = sol.position_m;
   fix.geodetic = ecef_to_geodetic(sol.position_m);
   fix.clock_m = sol.clock_m;
@@ -49,7 +49,7 @@ void adopt_road_solution(const RoadSolution& sol, const MeasurementSet& ms,
   set_residuals(sol, ms, fix);
   fix.excluded_sats.clear();
   for (const SatResult& r : fix.sat_results)
-    if (!r.used) fix.excluded_sats.push_back(r.sat);
+    if (!r.used && r.elevation_rad >= elevation_mask_rad) fix.excluded_sats.push_back(r.sat);
   fix.excluded = static_cast<int>(fix.excluded_sats.size());
   if (sol.dof < 1) {
     fix.status = FixStatus::Unchecked;

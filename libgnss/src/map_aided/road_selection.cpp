@@ -1,5 +1,6 @@
 #include "gnss/map_aided/road_selection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -19,7 +20,8 @@ void check_candidate(const RoadValidityOptions& o, double height_offset_m, doubl
     return;
   }
   const double along = s.on_road.along_m;
-  c.inside = along >= -o.projection_margin_m && along <= c.plane.length_m + o.projection_margin_m;
+  c.outside_m = std::max({0.0, -along, along - c.plane.length_m});
+  c.inside = c.outside_m <= o.projection_margin_m;
   c.height_error_m = s.on_road.up_m - (c.plane.surface_up_m(along) + height_offset_m);
   c.height_ok = std::fabs(c.height_error_m) <= height_tolerance_m;
   c.residual_norm = std::sqrt(s.weighted_sse);
@@ -33,6 +35,8 @@ bool better(const CandidateSolution& a, const CandidateSolution& b) {
   constexpr double kTie = 1e-3;
   if (a.residual_norm < b.residual_norm - kTie) return true;
   if (b.residual_norm < a.residual_norm - kTie) return false;
+  // Consecutive pieces of one straight road constrain alike: the one the fix lies on wins.
+  if (a.outside_m != b.outside_m) return a.outside_m < b.outside_m;
   return a.prior_distance_m < b.prior_distance_m;
 }
 }  // namespace

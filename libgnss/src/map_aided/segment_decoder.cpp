@@ -11,8 +11,8 @@ std::string SegmentDecoderOptions::validate() const {
   if (!(transition_beta_m > 0.0)) return "decoder transition_beta_m must be > 0";
   if (!(max_speed_mps > 0.0) || !(route_slack_m >= 0.0))
     return "decoder max_speed_mps must be > 0 and route_slack_m >= 0";
-  if (!(prior_sigma_m > 0.0) || !(height_sigma_m > 0.0))
-    return "decoder prior_sigma_m and height_sigma_m must be > 0";
+  if (!(prior_sigma_m > 0.0) || !(height_sigma_m > 0.0) || !(outside_sigma_m > 0.0))
+    return "decoder prior_sigma_m, height_sigma_m and outside_sigma_m must be > 0";
   if (!(max_gap_s > 0.0)) return "decoder max_gap_s must be > 0";
   return {};
 }
@@ -26,7 +26,8 @@ double SegmentDecoder::emission(const CandidateSolution& c) const {
   // as an average one (chi-square 1), so dropping is neither a reward nor a penalty.
   const double d = c.prior_distance_m / options_.prior_sigma_m;
   const double h = c.height_error_m / options_.height_sigma_m;
-  return -0.5 * (c.solution.weighted_sse + c.dropped + d * d + h * h);
+  const double o = c.outside_m / options_.outside_sigma_m;
+  return -0.5 * (c.solution.weighted_sse + c.dropped + d * d + h * h + o * o);
 }
 
 double SegmentDecoder::transition(const SegmentHypothesis& from, const CandidateSolution& to, double dt,

@@ -205,11 +205,14 @@ void PositioningPipeline::finish_road(const MeasurementSet& ms, Fix& fix) {
   const CandidateSolution& chosen = map_.chosen();
   const bool from_filter =
       options_.mode == SolveMode::Track && fix.has_position() && fix.velocity_mps.squaredNorm() > 0.0;
-  if (!from_filter) adopt_road_solution(chosen.solution, ms, *thresholds_, fix);
+  if (!from_filter) adopt_road_solution(chosen.solution, ms, *thresholds_, epoch_wls_.elevation_mask_rad, fix);
   const RoadProjection p = map_.locate(fix.position_m);
   fix.road.along_m = p.along_m;
   fix.road.lateral_m = p.lateral_m;
-  map_.learn_height(fix.position_m, fix.status == FixStatus::Valid || fix.status == FixStatus::Excluded);
+  // Heights from fixes with 2 satellites to spare (one clock): a 4-satellite fix's vertical error
+  // is tens of metres in a canyon.
+  map_.learn_height(fix.position_m,
+                    (fix.status == FixStatus::Valid || fix.status == FixStatus::Excluded) && fix.satellites_used >= 6);
 }
 
 void PositioningPipeline::remember_fix(const Fix& fix) {

@@ -8,6 +8,7 @@
 
 #include "gnss/map_aided/road_candidates.hpp"
 #include "gnss/map_aided/road_constraint.hpp"
+#include "gnss/map_aided/road_height.hpp"
 #include "gnss/map_aided/road_match.hpp"
 #include "gnss/map_aided/road_selection.hpp"
 #include "gnss/map_aided/segment_decoder.hpp"
@@ -40,7 +41,6 @@ struct MapAidedOptions {
   /// it: 6 m is 3 sigma of a filtered urban vertical error.
   int height_learned_after = 20;
   double learned_height_tolerance_m = 6.0;
-  double height_learning_gain = 0.05;  // exponential smoothing over ~20 fixes
   /// Two-way roads: the vehicle keeps to its own half, centred this fraction of the half width
   /// right (drive_on_right) or left of the centre line in its direction of travel. One-way
   /// roads and unknown headings: the centre line.
@@ -73,8 +73,9 @@ class MapAidedStage {
   RoadConstraint constraint() const;
   /// The fix's place on the chosen segment (along, lateral), from its final ECEF position.
   RoadProjection locate(const Eigen::Vector3d& fix_m) const;
-  /// Learns the vehicle's height above the nominal road from a final fix on the chosen segment.
-  void learn_height(const Eigen::Vector3d& fix_m, bool redundant);
+  /// Learns the vehicle's height above the nominal road from a final fix on the chosen segment
+  /// (only `well_determined` ones: checked, with redundancy to spare).
+  void learn_height(const Eigen::Vector3d& fix_m, bool well_determined);
   const CandidateSolutions& candidates() const { return candidates_; }
   const MapAidedOptions& options() const { return options_; }
 
@@ -104,8 +105,7 @@ class MapAidedStage {
   bool have_previous_ = false;
   RoadPosition previous_;
   // The vehicle's height above the nominal road surface, learned.
-  double height_offset_m_;
-  int height_samples_ = 0;
+  RoadHeightLearner height_;
 };
 
 }  // namespace urbantoll::gnss

@@ -11,8 +11,9 @@ namespace urbantoll::gnss {
 
 /// Overwrites `fix`'s position, clocks, status, protection levels and the residuals of its
 /// satellites with `sol`'s (`ms`: the set `sol` was solved on, before any trench). Satellite rows
-/// are added when the estimator left none (too few satellites for it).
+/// are added when the estimator left none (too few satellites for it). Satellites above
+/// `elevation_mask_rad` the solution did not use (the trench dropped them) count as excluded.
 void adopt_road_solution(const RoadSolution& sol, const MeasurementSet& ms,
-                         const IntegrityThresholds& thresholds, Fix& fix);
+                         const IntegrityThresholds& thresholds, double elevation_mask_rad, Fix& fix);
 
 }  // namespace urbantoll::gnss

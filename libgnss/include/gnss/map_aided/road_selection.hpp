@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "gnss/core/static_vector.hpp"
@@ -24,6 +25,7 @@ struct CandidateSolution {
   bool connected = false;         // the previous epoch's segment, or reachable from it within reach
   double height_error_m = 0.0;    // solution up - (road surface + antenna height)
   double prior_distance_m = 0.0;  // horizontal, from the prior
+  double outside_m = 0.0;         // how far the solution projects before the start or past the end
   double residual_norm = 0.0;     // sqrt of the weighted sum of squares (pseudoranges and plane row)
   bool trench_applied = false;    // the candidate's own street section classified the satellites
   int dropped = 0;                // satellites its trench left out
@@ -34,10 +36,11 @@ struct RoadValidityOptions {
   /// A fix may project this far before the start or past the end of its segment and still be
   /// on it: junctions have an extent, and a 1 s fix of a car is noisy by metres along the road.
   double projection_margin_m = 5.0;
-  /// |height error| allowed. OSM carries no road heights: 15 m covers an unknown road surface
-  /// with an urban fix's vertical noise; the stage tightens it once the vehicle's height above
-  /// the nominal surface is learned (learned_height_tolerance_m).
-  double height_tolerance_m = 15.0;
+  /// |height error| allowed before the vehicle's height above the nominal road is learned.
+  /// Infinity (no test): an OSM map's roads lie at one assumed height, tens of metres off the real
+  /// surface where terrain or geoid differ; the stage then uses learned_height_tolerance_m. A map
+  /// with surveyed road heights may set a finite value (15 m: an urban fix's vertical noise).
+  double height_tolerance_m = std::numeric_limits<double>::infinity();
   std::string validate() const;
 };
 

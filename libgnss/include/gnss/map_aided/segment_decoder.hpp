@@ -24,6 +24,9 @@ struct SegmentDecoderOptions {
   /// good to metres) before it costs; and the road height's spread.
   double prior_sigma_m = 10.0;
   double height_sigma_m = 5.0;
+  /// A solution projecting past its segment's end is less likely on it (the junction margin lets
+  /// it be a candidate): 2 m is a 1 s fix's along-road error.
+  double outside_sigma_m = 2.0;
   /// More than this long without an epoch, the sequence restarts (the vehicle may be anywhere).
   double max_gap_s = 10.0;
   std::string validate() const;
