@@ -15,7 +15,7 @@ using gnss::kRadToDeg;
 
 const char* fix_csv_header() {
   return "week,tow,x,y,z,lat,lon,h,nsat,mode,status,hpl,vpl,nsat_in,excluded,gdop,hdop,vdop,clock_m,"
-         "test,threshold,excluded_sats,nlos,corr_m,tpl_h,tpl_v,segment,along_m,lateral_m,road_margin";
+         "test,threshold,excluded_sats,nlos,corr_m,tpl_h,tpl_v,road,segment,along_m,lateral_m,road_margin";
 }
 
 void FixWriter::Closer::operator()(std::FILE* f) const {
@@ -182,6 +182,10 @@ void FixWriter::write(const gnss::Fix& f) {
   } else {
     l.empty(4);
   }
+  if (f.road.state == gnss::RoadState::Off)
+    l.empty(1);
+  else
+    l.text(gnss::to_string(f.road.state));
   if (f.road.state == gnss::RoadState::Matched && segment_names_) {
     l.text(segment_names_(f.road.key));
     l.fixed(f.road.along_m, 2);

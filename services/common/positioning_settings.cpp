@@ -55,6 +55,7 @@ gnss::PipelineOptions to_pipeline_options(const PositioningSettings& a) {
   if (a.drive_side != "right" && a.drive_side != "left")
     throw std::invalid_argument("unknown drive-side '" + a.drive_side + "' (right|left)");
   o.map_aided.drive_on_right = a.drive_side == "right";
+  o.map_aided.decoder.lag_epochs = a.road_lag;
   if (const std::string why = o.validate(); !why.empty()) throw std::invalid_argument(why);
   return o;
 }

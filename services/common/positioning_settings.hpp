@@ -38,6 +38,7 @@ struct PositioningSettings {
   double road_radius_m = gnss::MapAidedOptions{}.candidate_radius_m;
   int road_candidates = gnss::MapAidedOptions{}.max_candidates;
   std::string drive_side = gnss::MapAidedOptions{}.drive_on_right ? "right" : "left";
+  int road_lag = gnss::MapAidedOptions{}.decoder.lag_epochs;
 };
 
 /// Maps the settings onto the pipeline's options; throws std::invalid_argument for a name that is
@@ -100,6 +101,9 @@ std::vector<Option<Config>> positioning_options(Access access) {
                              field(&S::road_radius_m)),
       option<Config, int>("road-candidates", "With --roads: candidate segments per epoch at most",
                           field(&S::road_candidates)),
+      option<Config, int>("road-lag",
+                          "With --roads and the decoder: epochs a segment decision waits for the road taken after it",
+                          field(&S::road_lag)),
       option<Config, std::string>("drive-side", "With --roads: right | left (which half of a two-way road)",
                                   field(&S::drive_side)),
   };

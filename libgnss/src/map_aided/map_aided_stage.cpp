@@ -130,6 +130,7 @@ RoadMatch MapAidedStage::apply(const MeasurementSet& ms, const Eigen::Vector3d& 
                                           std::span<RoadCandidate>(found_.data(), options_.max_candidates));
   match.candidates = found;
   if (found <= 0) {
+    decoder_.skip(time_s);
     match.state = RoadState::NoCandidate;
     have_previous_ = false;
     return match;
@@ -193,6 +194,20 @@ void MapAidedStage::keep_chosen(const MeasurementSet& ms, const Eigen::Vector2d*
   chosen_trench_ =
       trench.apply_in(m, ms, frame_.ecef(start), heading_en, wls, gps_tow_s, day_of_year, chosen_set_, true);
   if (chosen_trench_.state != TrenchState::Applied) chosen_set_ = ms;
+}
+
+RoadRevision MapAidedStage::revision() const {
+  RoadRevision r;
+  if (options_.selection != RoadSelectionRule::Decoder || options_.decoder.lag_epochs == 0) return r;
+  const SegmentDecision d = decoder_.decided(options_.decoder.lag_epochs);
+  if (!d.valid) return r;
+  r.valid = true;
+  r.time_s = d.time_s;
+  r.key = d.hypothesis.key;
+  r.along_m = d.hypothesis.position.along_m;
+  r.lateral_m = d.hypothesis.lateral_m;
+  r.position_m = d.hypothesis.position_m;
+  return r;
 }
 
 RoadConstraint MapAidedStage::constraint() const {

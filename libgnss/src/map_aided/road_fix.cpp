@@ -72,4 +72,20 @@ void adopt_road_solution(const RoadSolution& sol, const MeasurementSet& ms,
   fix.vpl_m = thresholds.vertical_multiplier() * std::sqrt(std::max(sol.position_cov_enu(2, 2), 0.0));
 }
 
+bool apply_road_revision(const RoadRevision& rev, Fix& fix) {
+  // 1 ms: fixes are at least 10 ms apart (100 Hz), times exact in the GPS week's seconds.
+  const double t = fix.time.week() * 604800.0 + fix.time.tow_s();
+  if (!rev.valid || std::fabs(t - rev.time_s) > 1e-3 || !fix.has_position()) return false;
+  const bool moved = fix.road.state != RoadState::Matched || fix.road.key != rev.key;
+  if (moved && fix.road.road_solution) {
+    fix.position_m = rev.position_m;
+    fix.geodetic = ecef_to_geodetic(rev.position_m);
+  }
+  fix.road.state = RoadState::Matched;
+  fix.road.key = rev.key;
+  fix.road.along_m = rev.along_m;
+  fix.road.lateral_m = rev.lateral_m;
+  return true;
+}
+
 }  // namespace urbantoll::gnss

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace urbantoll::gnss {
 
@@ -14,6 +15,9 @@ std::string SegmentDecoderOptions::validate() const {
   if (!(prior_sigma_m > 0.0) || !(height_sigma_m > 0.0) || !(outside_sigma_m > 0.0))
     return "decoder prior_sigma_m, height_sigma_m and outside_sigma_m must be > 0";
   if (!(max_gap_s > 0.0)) return "decoder max_gap_s must be > 0";
+  if (!(backward_tolerance_m >= 0.0)) return "decoder backward_tolerance_m must be >= 0";
+  if (lag_epochs < 0 || lag_epochs > kMaxDecoderLag)
+    return "decoder lag_epochs must be 0.." + std::to_string(kMaxDecoderLag);
   return {};
 }
 
@@ -34,72 +38,111 @@ double SegmentDecoder::transition(const SegmentHypothesis& from, const Candidate
                                   const RoadCandidates& roads) const {
   const double reach = options_.max_speed_mps * dt + options_.route_slack_m;
   const RoadPosition target{to.plane.candidate.key, to.solution.on_road.along_m};
-  const double route = roads.route_distance_m(from.position, target, reach);
+  double route = roads.route_distance_m(from.position, target, reach);
+  // A slow or stopped vehicle's fixes jitter back and forth along the road: a step backwards no
+  // longer than the fixes' noise is that noise, not a U-turn (nor a loop round the block on a
+  // one-way street).
+  const double back = roads.route_distance_m(target, from.position, options_.backward_tolerance_m);
+  if (back < route) route = back;
   if (!std::isfinite(route)) return -std::numeric_limits<double>::infinity();
   const Eigen::Vector3d d = to.solution.position_m - from.position_m;
   const double straight = d.norm();
   return -std::fabs(route - straight) / options_.transition_beta_m;
 }
 
+SegmentDecoder::Frame& SegmentDecoder::push(double time_s) {
+  newest_ = (newest_ + 1) % kHistory;
+  frames_ = std::min(frames_ + 1, kHistory);
+  Frame& f = history_[newest_];
+  f.time_s = time_s;
+  f.hypotheses.clear();
+  f.back.clear();
+  f.best = -1;
+  return f;
+}
+
+void SegmentDecoder::skip(double time_s) { push(time_s); }
+
+void SegmentDecoder::reset() { frames_ = 0; }
+
 int SegmentDecoder::step(double time_s, const CandidateSolutions& c, const RoadCandidates& roads,
                          double* margin) {
-  const double dt = time_s - last_time_s_;
-  if (!hypotheses_.empty() && !(dt > 0.0 && dt <= options_.max_gap_s)) hypotheses_.clear();
-  last_time_s_ = time_s;
-  StaticVector<SegmentHypothesis, kMaxRoadCandidates> next;
+  // The previous frame's hypotheses, unless too old to follow.
+  const Frame* prev = frames_ > 0 ? &frame(0) : nullptr;
+  if (prev && !(time_s - prev->time_s > 0.0 && time_s - prev->time_s <= options_.max_gap_s)) prev = nullptr;
+  const double dt = prev ? time_s - prev->time_s : 0.0;
+  Frame& f = push(time_s);
   StaticVector<int, kMaxRoadCandidates> index;  // candidate of each new hypothesis
   bool linked = false;
   for (int j = 0; j < static_cast<int>(c.size()); ++j) {
     if (!c[j].valid) continue;
     double best = -std::numeric_limits<double>::infinity();
-    for (const SegmentHypothesis& h : hypotheses_)
-      best = std::max(best, h.score + transition(h, c[j], dt, roads));
-    linked |= std::isfinite(best);
-    SegmentHypothesis n;
-    n.key = c[j].plane.candidate.key;
-    n.position = RoadPosition{n.key, c[j].solution.on_road.along_m};
-    n.position_m = c[j].solution.position_m;
-    n.score = best + emission(c[j]);
-    next.push_back(n);
+    int from = -1;
+    for (int i = 0; prev && i < static_cast<int>(prev->hypotheses.size()); ++i) {
+      const double s = prev->hypotheses[i].score + transition(prev->hypotheses[i], c[j], dt, roads);
+      if (s > best) {
+        best = s;
+        from = i;
+      }
+    }
+    linked |= from >= 0;
+    SegmentHypothesis h;
+    h.key = c[j].plane.candidate.key;
+    h.position = RoadPosition{h.key, c[j].solution.on_road.along_m};
+    h.lateral_m = c[j].solution.on_road.lateral_m;
+    h.position_m = c[j].solution.position_m;
+    h.score = best + emission(c[j]);
+    f.hypotheses.push_back(h);
+    f.back.push_back(static_cast<std::int8_t>(from));
     index.push_back(j);
   }
   // No candidate reachable from any hypothesis: the sequence restarts on this epoch's evidence.
   if (!linked)
-    for (std::size_t k = 0; k < next.size(); ++k) next[k].score = emission(c[index[k]]);
+    for (std::size_t k = 0; k < f.hypotheses.size(); ++k) {
+      f.hypotheses[k].score = emission(c[index[k]]);
+      f.back[k] = -1;
+    }
   int best = -1, second = -1;
-  for (int k = 0; k < static_cast<int>(next.size()); ++k) {
-    if (!std::isfinite(next[k].score)) continue;
-    if (best < 0 || next[k].score > next[best].score) {
+  for (int k = 0; k < static_cast<int>(f.hypotheses.size()); ++k) {
+    if (!std::isfinite(f.hypotheses[k].score)) continue;
+    if (best < 0 || f.hypotheses[k].score > f.hypotheses[best].score) {
       second = best;
       best = k;
-    } else if (second < 0 || next[k].score > next[second].score) {
+    } else if (second < 0 || f.hypotheses[k].score > f.hypotheses[second].score) {
       second = k;
     }
   }
   if (margin)
-    *margin = best >= 0 && second >= 0 ? next[best].score - next[second].score
+    *margin = best >= 0 && second >= 0 ? f.hypotheses[best].score - f.hypotheses[second].score
                                        : std::numeric_limits<double>::infinity();
-  hypotheses_.clear();
-  if (best < 0) return -1;
-  // Scores relative to the best (it stays at 0: no drift to -infinity over a long drive).
-  const double top = next[best].score;
-  for (SegmentHypothesis& h : next)
-    if (std::isfinite(h.score)) {
-      h.score -= top;
-      hypotheses_.push_back(h);
-    }
+  if (best < 0) {
+    f.hypotheses.clear();
+    f.back.clear();
+    return -1;
+  }
+  // Scores relative to the best (it stays at 0: no drift to -infinity over a long drive); an
+  // impossible hypothesis is dropped (its successors could not follow it anyway).
+  const double top = f.hypotheses[best].score;
+  for (SegmentHypothesis& h : f.hypotheses) h.score -= top;
+  f.best = best;
   return index[best];
 }
 
-bool SegmentDecoder::connected(std::uint32_t key, double along_m, const RoadCandidates& roads,
-                               double reach_m) const {
-  for (const SegmentHypothesis& h : hypotheses_) {
-    if (h.key == key) return true;
-    if (h.score == 0.0 &&
-        std::isfinite(roads.route_distance_m(h.position, RoadPosition{key, along_m}, reach_m)))
-      return true;
+SegmentDecision SegmentDecoder::decided(int lag) const {
+  SegmentDecision d;
+  if (lag < 1 || lag > options_.lag_epochs || lag >= frames_) return d;
+  int k = frame(0).best;
+  for (int age = 0; age < lag; ++age) {
+    const Frame& f = frame(age);
+    // Broken here: the older part is traced from its own best.
+    k = k >= 0 && f.back[k] >= 0 ? f.back[k] : frame(age + 1).best;
   }
-  return false;
+  const Frame& target = frame(lag);
+  d.time_s = target.time_s;
+  if (k < 0 || k >= static_cast<int>(target.hypotheses.size())) return d;
+  d.valid = true;
+  d.hypothesis = target.hypotheses[k];
+  return d;
 }
 
 }  // namespace urbantoll::gnss

@@ -134,6 +134,7 @@ Fix PositioningPipeline::solve_measurements(const MeasurementSet& ms, const GpsT
   fix.trench = trench;
   fix.road = road;
   if (road.state == RoadState::Matched) finish_road(ms, fix);
+  if (context.roads) fix.road_revision = map_.revision();
   if (trench.state == TrenchState::Applied) {
     annotate_trench(ms, time, doy, fix);
     if (fix.has_position()) {
@@ -175,14 +176,15 @@ RoadMatch PositioningPipeline::match_road(const MeasurementSet& ms, const GpsTim
   RoadMatch road;
   road.method = options_.map_aided.method;
   const Eigen::Vector3d prior = trench_prior(ms, time, doy);
+  const double time_s = time.week() * 604800.0 + time.tow_s();
   if (prior.isZero()) {
     road.state = RoadState::NoPrior;
     if (context.sections) trench.state = TrenchState::NoPrior;
+    map_.skip(time_s);
     return road;
   }
   Eigen::Vector2d h;
   const bool moving = heading(h);
-  const double time_s = time.week() * 604800.0 + time.tow_s();
   road = map_.apply(ms, prior, moving ? &h : nullptr, time_s, *context.roads, context.sections, trench_,
                     epoch_wls_, time.tow_s(), doy);
   if (road.state == RoadState::Matched && map_.chosen_trench().state == TrenchState::Applied) {
@@ -205,6 +207,7 @@ void PositioningPipeline::finish_road(const MeasurementSet& ms, Fix& fix) {
   const CandidateSolution& chosen = map_.chosen();
   const bool from_filter =
       options_.mode == SolveMode::Track && fix.has_position() && fix.velocity_mps.squaredNorm() > 0.0;
+  fix.road.road_solution = !from_filter;
   if (!from_filter) adopt_road_solution(chosen.solution, ms, *thresholds_, epoch_wls_.elevation_mask_rad, fix);
   const RoadProjection p = map_.locate(fix.position_m);
   fix.road.along_m = p.along_m;

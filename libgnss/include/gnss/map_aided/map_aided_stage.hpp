@@ -38,9 +38,10 @@ struct MapAidedOptions {
   double antenna_height_m = 1.5;
   /// Once this many redundant matched fixes have taught the vehicle's height above the nominal
   /// road surface (OSM has no heights), candidates must lie within learned_height_tolerance_m of
-  /// it: 6 m is 3 sigma of a filtered urban vertical error.
+  /// it: 15 m, as an urban single-epoch fix's vertical error reaches 10 m and more (a bridge or
+  /// an overpass is 5-10 m above or below: the test is coarse, the residuals do the rest).
   int height_learned_after = 20;
-  double learned_height_tolerance_m = 6.0;
+  double learned_height_tolerance_m = 15.0;
   /// Two-way roads: the vehicle keeps to its own half, centred this fraction of the half width
   /// right (drive_on_right) or left of the centre line in its direction of travel. One-way
   /// roads and unknown headings: the centre line.
@@ -77,6 +78,11 @@ class MapAidedStage {
   /// (only `well_determined` ones: checked, with redundancy to spare).
   void learn_height(const Eigen::Vector3d& fix_m, bool well_determined);
   const CandidateSolutions& candidates() const { return candidates_; }
+  /// An epoch the stage did not run (no prior): the decoder's sequence breaks there.
+  void skip(double time_s) { decoder_.skip(time_s); }
+  /// After apply or skip: the decoder's revised decision for the epoch options.decoder.lag_epochs
+  /// back (invalid with lag 0, the residual rule, or no hypothesis then).
+  RoadRevision revision() const;
   const MapAidedOptions& options() const { return options_; }
 
  private:

@@ -16,4 +16,9 @@ namespace urbantoll::gnss {
 void adopt_road_solution(const RoadSolution& sol, const MeasurementSet& ms,
                          const IntegrityThresholds& thresholds, double elevation_mask_rad, Fix& fix);
 
+/// Applies the decoder's revised decision to the fix it concerns (same time): segment, along,
+/// lateral; a fix positioned by a road solution also moves to the revised candidate's solution
+/// when the segment changed. Returns false (nothing done) when `rev` is not for this fix.
+bool apply_road_revision(const RoadRevision& rev, Fix& fix);
+
 }  // namespace urbantoll::gnss

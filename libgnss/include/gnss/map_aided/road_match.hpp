@@ -2,6 +2,7 @@
 // on it the fix lies, and the evidence (selection margin, candidates, residuals).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 
 #include "gnss/map_aided/road_solution.hpp"
@@ -30,7 +31,18 @@ struct RoadMatch {
   bool connected = false;  // reachable from the previous epoch's segment
   double residual_norm = 0.0;
   double height_error_m = 0.0;
-  int satellites = 0;  // pseudoranges in the chosen candidate's solution
+  int satellites = 0;          // pseudoranges in the chosen candidate's solution
+  bool road_solution = false;  // the fix's position is that constrained solution (not a filter's)
+};
+
+/// The decoder's revised decision for an earlier epoch (fixed-lag smoothing): the segment it now
+/// believes that epoch was on, and where (the candidate's constrained solution there).
+struct RoadRevision {
+  bool valid = false;
+  double time_s = 0.0;  // that epoch's GPS time: week * 604800 + time of week
+  std::uint32_t key = 0;
+  double along_m = 0.0, lateral_m = 0.0;
+  Eigen::Vector3d position_m{0, 0, 0};
 };
 
 }  // namespace urbantoll::gnss
