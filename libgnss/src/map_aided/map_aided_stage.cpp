@@ -38,7 +38,8 @@ const char* to_string(RoadState s) {
 }
 
 std::string MapAidedOptions::validate() const {
-  if (!(candidate_radius_m > 0.0)) return "map-aided candidate_radius_m must be > 0";
+  if (!(candidate_radius_m > 0.0) || !(search_radius_m >= candidate_radius_m))
+    return "map-aided candidate_radius_m must be > 0 and search_radius_m >= it";
   if (max_candidates < 1 || max_candidates > kMaxRoadCandidates)
     return "map-aided max_candidates must be 1.." + std::to_string(kMaxRoadCandidates);
   if (const std::string e = validity.validate(); !e.empty()) return e;
@@ -126,7 +127,8 @@ RoadMatch MapAidedStage::apply(const MeasurementSet& ms, const Eigen::Vector3d& 
   chosen_ = -1;
   candidates_.clear();
   // Step 1: the road cache and its local tangent frame.
-  const int found = roads.candidates_near(prior_m, options_.candidate_radius_m,
+  const double radius = have_previous_ ? options_.candidate_radius_m : options_.search_radius_m;
+  const int found = roads.candidates_near(prior_m, radius,
                                           std::span<RoadCandidate>(found_.data(), options_.max_candidates));
   match.candidates = found;
   if (found <= 0) {

@@ -36,6 +36,8 @@ void build_road_observations(const MeasurementSet& ms, const WlsOptions& wls, do
     o.sigma_m = std::sqrt(pseudorange_variance_m2(m, wls, t.elevation_rad, t.iono_m));
     o.elevation_rad = t.elevation_rad;
     o.iono_m = t.iono_m;
+    o.tropo_m = t.tropo_m;
+    o.azimuth_rad = t.azimuth_rad;
     o.clock_group = clock_group(m.sat.system);
     out.push_back(o);
   }
@@ -56,6 +58,26 @@ void apply_trench_to_observations(const RoadObservations& base, const TrenchSats
     o.range_m -= sats[b.index].correction_m;
     o.sigma_m = std::sqrt(pseudorange_variance_m2(trench_set[k], wls, b.elevation_rad, b.iono_m));
     out.push_back(o);
+  }
+}
+
+void road_models(const RoadObservations& obs, const MeasurementSet& input, const MeasurementSet& set,
+                 MeasurementResults& out) {
+  out.clear();
+  for (const Measurement& m : set) {
+    MeasurementResult r;
+    r.below_mask = true;
+    for (const RoadObservation& o : obs)
+      if (input[o.index].sat == m.sat) {
+        r.below_mask = false;
+        r.azimuth_rad = o.azimuth_rad;
+        r.elevation_rad = o.elevation_rad;
+        r.iono_m = o.iono_m;
+        r.tropo_m = o.tropo_m;
+        r.sigma_m = o.sigma_m;
+        break;
+      }
+    out.push_back(r);
   }
 }
 

@@ -127,7 +127,11 @@ Fix PositioningPipeline::solve_measurements(const MeasurementSet& ms, const GpsT
   }
   Fix fix;
   EpochInput in{*set, time, doy, epoch_wls_, seed_m_, nullptr};
-  if (road.state == RoadState::Matched) in.road = &constraint;
+  if (road.state == RoadState::Matched) {
+    in.road = &constraint;
+    road_models(map_.observations(), ms, *set, road_models_);
+    in.road_models = &road_models_;
+  }
   const Estimate e = estimator_->estimate(in, fix);
   if (e.seeds_next_epoch) seed_m_ = e.single_epoch.position_m;
   fix.mode = options_.mode;

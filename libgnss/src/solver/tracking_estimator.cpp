@@ -87,7 +87,10 @@ Estimate TrackingEstimator::estimate(const EpochInput& in, Fix& fix) {
   const bool trusted = fix.status == FixStatus::Valid || fix.status == FixStatus::Excluded;
   // Nothing usable this epoch (the all-satellite solution failed, so did the single-epoch one):
   // the filter cannot be updated; it restarts after the gap.
-  if (!e.single_epoch.valid) return e;
+  if (!e.single_epoch.valid) {
+    if (filter_.initialized() && in.road && in.road_models) road_aided(in, fix);
+    return e;
+  }
   if (!filter_.initialized()) {
     start(e.single_epoch, in.time, trusted);
     return e;
@@ -100,6 +103,31 @@ Estimate TrackingEstimator::estimate(const EpochInput& in, Fix& fix) {
   if (in.road) filter_.constrain(*in.road);
   apply_filter(in.measurements, u, fix);
   return e;
+}
+
+// Too few satellites for a single-epoch fix, but the road is known: the filter updates with what
+// there is and the road plane; the fix is unchecked below 4 accepted pseudoranges.
+void TrackingEstimator::road_aided(const EpochInput& in, Fix& fix) {
+  models_ = *in.road_models;
+  const TrackingUpdate u = filter_.update(in.time, in.measurements, models_, in.wls, *thresholds_);
+  if (!u.ok) return;
+  filter_.constrain(*in.road);
+  if (fix.sat_results.empty())
+    for (std::size_t i = 0; i < in.measurements.size(); ++i) {
+      SatResult r;
+      r.sat = in.measurements[i].sat;
+      r.cn0_dbhz = in.measurements[i].cn0_dbhz;
+      r.azimuth_rad = models_[i].azimuth_rad;
+      r.elevation_rad = models_[i].elevation_rad;
+      r.sigma_m = models_[i].sigma_m;
+      fix.sat_results.push_back(r);
+    }
+  apply_filter(in.measurements, u, fix);
+  if (u.pseudoranges_accepted < 4) {
+    fix.status = FixStatus::Unchecked;
+    fix.reason = FixReason::Ok;
+    fix.hpl_m = fix.vpl_m = 0.0;
+  }
 }
 
 }  // namespace urbantoll::gnss

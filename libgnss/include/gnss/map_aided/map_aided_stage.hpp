@@ -31,6 +31,9 @@ struct MapAidedOptions {
   /// The road cache: segments within this of the prior. A prior from the filter is good to a few
   /// metres, one from an urban single-epoch fix to tens: 40 m keeps the true road in the cache.
   double candidate_radius_m = 40.0;
+  /// The same when the previous epoch matched no road: the prior is then an unaided fix, tens of
+  /// metres off in a canyon (the first fixes of a drive there are off by 100 m and more).
+  double search_radius_m = 100.0;
   int max_candidates = 10;  // at most kMaxRoadCandidates
   RoadValidityOptions validity;
   SegmentDecoderOptions decoder;
@@ -72,6 +75,8 @@ class MapAidedStage {
   const MeasurementSet& chosen_set() const { return chosen_set_; }
   const TrenchSummary& chosen_trench() const { return chosen_trench_; }
   RoadConstraint constraint() const;
+  /// The epoch's observations at the prior (every candidate's before its trench).
+  const RoadObservations& observations() const { return base_; }
   /// The fix's place on the chosen segment (along, lateral), from its final ECEF position.
   RoadProjection locate(const Eigen::Vector3d& fix_m) const;
   /// Learns the vehicle's height above the nominal road from a final fix on the chosen segment

@@ -7,6 +7,7 @@
 #include "gnss/core/static_vector.hpp"
 #include "gnss/map_aided/road_plane.hpp"
 #include "gnss/solver/measurement.hpp"
+#include "gnss/solver/wls.hpp"
 #include "gnss/solver/wls_options.hpp"
 #include "gnss/urban_trench/nlos_correction.hpp"
 
@@ -18,7 +19,7 @@ struct RoadObservation {
   Eigen::Vector3d sat_enu{0, 0, 0};  // satellite at reception (Sagnac at the prior), local frame
   double range_m = 0.0;              // pseudorange minus ionosphere and troposphere (and trench correction)
   double sigma_m = 1.0;              // a-priori standard deviation
-  double elevation_rad = 0.0, iono_m = 0.0;
+  double azimuth_rad = 0.0, elevation_rad = 0.0, iono_m = 0.0, tropo_m = 0.0;
   int clock_group = 0;
 };
 using RoadObservations = StaticVector<RoadObservation, kMaxSatsPerEpoch>;
@@ -36,5 +37,12 @@ void build_road_observations(const MeasurementSet& ms, const WlsOptions& wls, do
 void apply_trench_to_observations(const RoadObservations& base, const TrenchSats& sats,
                                   const MeasurementSet& trench_set, const WlsOptions& wls,
                                   RoadObservations& out);
+
+/// The per-measurement models (direction, atmosphere, sigma) of `set` (the input set, or a
+/// subset of it in its order) from `obs`, aligned with `set`; measurements `obs` left out (below
+/// the mask) are marked below_mask. What the tracking filter updates with when no single-epoch
+/// solution gave it its models (too few satellites for one).
+void road_models(const RoadObservations& obs, const MeasurementSet& input, const MeasurementSet& set,
+                 MeasurementResults& out);
 
 }  // namespace urbantoll::gnss

@@ -25,6 +25,9 @@ struct EpochInput {
   /// The road the map-aided stage chose (null: none). Track applies it to its filter; the
   /// single-epoch estimators ignore it (the pipeline adopts the road solution instead).
   const RoadConstraint* road = nullptr;
+  /// With `road`: the models of `measurements` at the prior, for a filter update on fewer
+  /// satellites than a single-epoch solution needs (the road is the missing observation).
+  const MeasurementResults* road_models = nullptr;
 };
 
 /// What an estimate leaves besides the fix: the single-epoch solution behind it.

@@ -99,6 +99,7 @@ class PositioningPipeline {
   Eigen::Vector3d seed_m_{0, 0, 0};
   TrenchStage trench_;
   MapAidedStage map_;
+  MeasurementResults road_models_;  // the estimator's set modelled at the prior (map-aided)
   MeasurementSet trench_ms_;  // the set the trench leaves for the estimator
   // The previous fix, as the trench's prior and heading.
   bool have_last_fix_ = false;

@@ -31,6 +31,7 @@ class TrackingEstimator final : public Estimator {
   void start(const PositionSolution& single, const GpsTime& t, bool trusted);
   bool diverged(const PositionSolution& single, const Fix& single_fix, bool trusted);
   void apply_filter(const MeasurementSet& ms, const TrackingUpdate& u, Fix& fix) const;
+  void road_aided(const EpochInput& in, Fix& fix);
 
   TrackingEstimatorOptions options_;
   std::unique_ptr<Estimator> single_epoch_;
