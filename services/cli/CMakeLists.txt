@@ -1,7 +1,8 @@
-# The urbantoll program: solve, eval, serve, replay, sim, trench. Each subcommand's command line lives
+# The urbantoll program: solve, eval, serve, replay, sim, trench, roads. Each subcommand's command line lives
 # beside its library (services/server/serve_command.cpp, services/replay/replay_command.cpp,
-# services/sim/sim_command.cpp); services/cli holds the entry point, solve, eval and trench.
+# services/sim/sim_command.cpp); services/cli holds the entry point, solve, eval, trench and roads.
 add_executable(urbantoll main.cpp solve_command.cpp eval_command.cpp trench_command.cpp trench_learn_command.cpp
+  roads_command.cpp
   ${CMAKE_SOURCE_DIR}/services/server/serve_command.cpp
   ${CMAKE_SOURCE_DIR}/services/replay/replay_command.cpp
   ${CMAKE_SOURCE_DIR}/services/sim/sim_command.cpp)

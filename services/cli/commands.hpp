@@ -25,5 +25,8 @@ using TrenchSubcommand = std::function<std::function<int()>(CLI::App& trench)>;
 std::function<int()> add_trench_command(CLI::App& app, const std::vector<TrenchSubcommand>& more = {});
 /// Adds `trench learn` (trench_learn_command.cpp) to the `trench` app: a TrenchSubcommand.
 std::function<int()> add_trench_learn_command(CLI::App& trench);
+/// Adds `roads` with `match` (roads_command.cpp: fixes onto the roads by the nearest-segment or HMM
+/// baseline, docs/map-matching-baselines.md).
+std::function<int()> add_roads_command(CLI::App& app);
 
 }  // namespace urbantoll::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   runners["replay"] = urbantoll::cli::add_replay_command(app);
   runners["sim"] = urbantoll::cli::add_sim_command(app);
   runners["trench"] = urbantoll::cli::add_trench_command(app, {urbantoll::cli::add_trench_learn_command});
+  runners["roads"] = urbantoll::cli::add_roads_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
