@@ -132,8 +132,8 @@ bool legal_step(const RoadNetwork& net, const MatchedFix& a, const MatchedFix& b
   return net.route_distance_m({a.key, a.along_m}, {b.key, b.along_m}, 5000.0) != kUnreachable_m;
 }
 
-/// Drives from every 7th segment (forward), 1.5 km at 10 m/s (those that leave the map early
-/// dropped), with `sigma_m` of noise per axis.
+/// Drives from every 7th segment (about a third of their epochs on one-way segments) (forward), 1.5 km at 10
+/// m/s (those that leave the map early dropped), with `sigma_m` of noise per axis.
 std::vector<Drive> drives(double sigma_m) {
   const CityMap& m = london().map();
   std::mt19937 rng(11);
@@ -216,11 +216,15 @@ TEST(Matching, WrongWayDriveIsNotMatchedAgainstTheOneWay) {
   const Drive d = drive_along(m, {{wrong, false}}, 15.0, 1.0, rng);
   ASSERT_GE(d.fixes.size(), 3u);
   const HmmOptions o;
-  const auto out = urbantoll::matching::match_hmm(london(), d.fixes, o);
+  MatchSummary sum;
+  const auto out = urbantoll::matching::match_hmm(london(), d.fixes, o, &sum);
   for (std::size_t i = 1; i < out.size(); ++i)
     if (out[i - 1].matched && out[i].matched && !out[i].chain_break) {
       ASSERT_TRUE(legal_step(london(), out[i - 1], out[i], o.backward_tolerance_m)) << i;
     }
+  // No chain follows the drive: it breaks at most epochs (measured 5 breaks in 8 fixes on the 125 m
+  // one-way 4255754:3; the steps kept move forward, onto the next piece of the way).
+  EXPECT_GE(sum.breaks, static_cast<std::int64_t>(d.fixes.size() / 2));
 }
 
 TEST(Matching, AGapBreaksTheChainAndMissingFixesStayUnmatched) {
