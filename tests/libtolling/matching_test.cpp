@@ -132,8 +132,8 @@ bool legal_step(const RoadNetwork& net, const MatchedFix& a, const MatchedFix& b
   return net.route_distance_m({a.key, a.along_m}, {b.key, b.along_m}, 5000.0) != kUnreachable_m;
 }
 
-/// Drives from every 7th segment (about a third of their epochs on one-way segments) (forward), 1.5 km at 10
-/// m/s (those that leave the map early dropped), with `sigma_m` of noise per axis.
+/// Drives from every 7th segment (forward), 1.5 km at 10 m/s, with `sigma_m` of noise per axis;
+/// those that leave the map early are dropped. About a third of their epochs are on one-way roads.
 std::vector<Drive> drives(double sigma_m) {
   const CityMap& m = london().map();
   std::mt19937 rng(11);
