@@ -41,7 +41,8 @@ struct HmmOptions {
   /// gone anywhere). 10 s: at 1 Hz, ten epochs lost, beyond a tunnel's or a short outage.
   double max_gap_s = 10.0;
   /// Backward movement along one segment up to this [m] between consecutive fixes is noise, not a
-  /// U-turn, and is allowed on a one-way segment too (FMM's reverse tolerance). 2 sigma.
+  /// U-turn, and is allowed on a one-way segment too (as FMM's reverse_tolerance, there a fraction
+  /// of the edge length). 2 sigma.
   double backward_tolerance_m = 10.0;
   HmmMode mode = HmmMode::Offline;
   /// Empty when valid, else what is wrong.
