@@ -105,8 +105,10 @@ void MapAidedStage::solve_candidate(const MeasurementSet& ms, const Eigen::Vecto
   c.solution = options_.method == RoadMethod::UnknownElimination
                    ? solve_unknown_elimination(*obs, c.plane, frame_, c.lateral_offset_m, start)
                    : solve_plane_fusion(*obs, c.plane, frame_, c.lateral_offset_m, lateral_sigma, start);
-  const Eigen::Vector3d d = c.solution.position_enu - prior_enu_;
-  c.prior_distance_m = c.solution.valid ? std::hypot(d.x(), d.y()) : 0.0;
+  // How far this epoch's own fix (the prior) is from the vehicle's lane on the candidate: the
+  // evidence nearest-segment matching uses, beside the residuals.
+  const double beyond = std::max({0.0, -at_prior.along_m, at_prior.along_m - c.plane.length_m});
+  c.prior_distance_m = std::hypot(at_prior.lateral_m - c.lateral_offset_m, beyond);
 }
 
 void MapAidedStage::mark_connected(const RoadCandidates& roads) {
@@ -194,7 +196,7 @@ void MapAidedStage::keep_chosen(const MeasurementSet& ms, const Eigen::Vector2d*
   const SectionMatch m = section_for(c.plane, along, roads, sections);
   const Eigen::Vector3d start = c.plane.point(along, c.lateral_offset_m, prior_enu_.z());
   chosen_trench_ =
-      trench.apply_in(m, ms, frame_.ecef(start), heading_en, wls, gps_tow_s, day_of_year, chosen_set_, true);
+      trench.apply_in(m, ms, frame_.ecef(start), heading_en, wls, gps_tow_s, day_of_year, chosen_set_, false);
   if (chosen_trench_.state != TrenchState::Applied) chosen_set_ = ms;
 }
 

@@ -10,6 +10,7 @@ namespace urbantoll::gnss {
 
 std::string SegmentDecoderOptions::validate() const {
   if (!(transition_beta_m > 0.0)) return "decoder transition_beta_m must be > 0";
+  if (!(switch_cost >= 0.0)) return "decoder switch_cost must be >= 0";
   if (!(max_speed_mps > 0.0) || !(route_slack_m >= 0.0))
     return "decoder max_speed_mps must be > 0 and route_slack_m >= 0";
   if (!(prior_sigma_m > 0.0) || !(height_sigma_m > 0.0) || !(outside_sigma_m > 0.0))
@@ -47,7 +48,8 @@ double SegmentDecoder::transition(const SegmentHypothesis& from, const Candidate
   if (!std::isfinite(route)) return -std::numeric_limits<double>::infinity();
   const Eigen::Vector3d d = to.solution.position_m - from.position_m;
   const double straight = d.norm();
-  return -std::fabs(route - straight) / options_.transition_beta_m;
+  const double stay = from.key == to.plane.candidate.key ? 0.0 : options_.switch_cost;
+  return -std::fabs(route - straight) / options_.transition_beta_m - stay;
 }
 
 SegmentDecoder::Frame& SegmentDecoder::push(double time_s) {

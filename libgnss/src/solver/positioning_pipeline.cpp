@@ -104,16 +104,10 @@ Fix PositioningPipeline::solve_measurements(const MeasurementSet& ms, const GpsT
   const bool own_bds = options_.wls.beidou_klobuchar.valid || !context.nav;
   epoch_wls_.gps_klobuchar = own_gps ? options_.wls.gps_klobuchar : context.nav->gps_klobuchar;
   epoch_wls_.beidou_klobuchar = own_bds ? options_.wls.beidou_klobuchar : context.nav->beidou_klobuchar;
-  // Map-aided positioning (when the context gives roads), else the Urban Trench stage alone
-  // (when it gives sections): the estimator sees the set they leave.
+  // Urban Trench stage (when the context gives sections): the estimator sees what it leaves.
   const MeasurementSet* set = &ms;
   TrenchSummary trench;
-  RoadMatch road;
-  RoadConstraint constraint;
-  if (context.roads) {
-    road = match_road(ms, time, doy, context, set, trench);
-    if (road.state == RoadState::Matched) constraint = map_.constraint();
-  } else if (context.sections) {
+  if (context.sections) {
     const Eigen::Vector3d prior = trench_prior(ms, time, doy);
     Eigen::Vector2d h;
     const bool moving = heading(h);
@@ -126,19 +120,11 @@ Fix PositioningPipeline::solve_measurements(const MeasurementSet& ms, const GpsT
     }
   }
   Fix fix;
-  EpochInput in{*set, time, doy, epoch_wls_, seed_m_, nullptr};
-  if (road.state == RoadState::Matched) {
-    in.road = &constraint;
-    road_models(map_.observations(), ms, *set, road_models_);
-    in.road_models = &road_models_;
-  }
+  const EpochInput in{*set, time, doy, epoch_wls_, seed_m_, nullptr};
   const Estimate e = estimator_->estimate(in, fix);
   if (e.seeds_next_epoch) seed_m_ = e.single_epoch.position_m;
   fix.mode = options_.mode;
   fix.trench = trench;
-  fix.road = road;
-  if (road.state == RoadState::Matched) finish_road(ms, fix);
-  if (context.roads) fix.road_revision = map_.revision();
   if (trench.state == TrenchState::Applied) {
     annotate_trench(ms, time, doy, fix);
     if (fix.has_position()) {
@@ -148,6 +134,12 @@ Fix PositioningPipeline::solve_measurements(const MeasurementSet& ms, const GpsT
       fix.trench.hpl_m = pl.hpl_m;
       fix.trench.vpl_m = pl.vpl_m;
     }
+  }
+  // Map-aided positioning (when the context gives roads), around this epoch's fix.
+  if (context.roads) {
+    fix.road = match_road(ms, time, doy, context, fix);
+    if (fix.road.state == RoadState::Matched) finish_road(ms, in, fix);
+    fix.road_revision = map_.revision();
   }
   remember_fix(fix);
   return fix;
@@ -175,51 +167,39 @@ bool PositioningPipeline::heading(Eigen::Vector2d& out) const {
 }
 
 RoadMatch PositioningPipeline::match_road(const MeasurementSet& ms, const GpsTime& time, double doy,
-                                          const SolveContext& context, const MeasurementSet*& set,
-                                          TrenchSummary& trench) {
+                                          const SolveContext& context, const Fix& fix) {
   RoadMatch road;
   road.method = options_.map_aided.method;
-  const Eigen::Vector3d prior = trench_prior(ms, time, doy);
+  // The road cache around this epoch's own fix, else the previous one moved on (too few
+  // satellites for the estimator: the road is what will position this epoch).
+  const Eigen::Vector3d prior = fix.has_position() ? fix.position_m : trench_prior(ms, time, doy);
   const double time_s = time.week() * 604800.0 + time.tow_s();
-  if (prior.isZero()) {
+  if (prior.isZero() || !prior.allFinite()) {
     road.state = RoadState::NoPrior;
-    if (context.sections) trench.state = TrenchState::NoPrior;
     map_.skip(time_s);
     return road;
   }
-  Eigen::Vector2d h;
-  const bool moving = heading(h);
-  road = map_.apply(ms, prior, moving ? &h : nullptr, time_s, *context.roads, context.sections, trench_,
-                    epoch_wls_, time.tow_s(), doy);
-  if (road.state == RoadState::Matched && map_.chosen_trench().state == TrenchState::Applied) {
-    trench = map_.chosen_trench();
-    set = &map_.chosen_set();
-  } else if (road.state != RoadState::Matched && context.sections) {
-    // No road chosen: the trench at the prior, as without roads.
-    trench = trench_.apply(ms, prior, moving ? &h : nullptr, *context.sections, epoch_wls_, time.tow_s(), doy,
-                           trench_ms_);
-    if (trench.state == TrenchState::Applied) set = &trench_ms_;
-  } else if (context.sections) {
-    trench.state = TrenchState::NoSection;
-  }
-  return road;
+  const Eigen::Vector2d h = last_heading_en_;
+  return map_.apply(ms, prior, have_heading_ ? &h : nullptr, time_s, *context.roads, context.sections,
+                    trench_, epoch_wls_, time.tow_s(), doy);
 }
 
-void PositioningPipeline::finish_road(const MeasurementSet& ms, Fix& fix) {
-  // Track keeps its filter (the road entered it as an observation); the single-epoch modes, and
-  // Track when it has nothing this epoch (too few satellites for it), take the road solution.
-  const CandidateSolution& chosen = map_.chosen();
-  const bool from_filter =
-      options_.mode == SolveMode::Track && fix.has_position() && fix.velocity_mps.squaredNorm() > 0.0;
-  fix.road.road_solution = !from_filter;
-  if (!from_filter) adopt_road_solution(chosen.solution, ms, *thresholds_, epoch_wls_.elevation_mask_rad, fix);
+void PositioningPipeline::finish_road(const MeasurementSet& ms, const EpochInput& in, Fix& fix) {
+  // The estimator takes the road as an observation when it can (Track: into its filter, also on
+  // fewer satellites than a single-epoch fix needs); otherwise the road-constrained solution is
+  // the fix.
+  road_models(map_.observations(), ms, in.measurements, road_models_);
+  const bool from_estimator = estimator_->apply_road(in, map_.constraint(), road_models_, fix);
+  fix.road.road_solution = !from_estimator;
+  if (!from_estimator)
+    adopt_road_solution(map_.chosen().solution, ms, *thresholds_, epoch_wls_.elevation_mask_rad, fix);
   const RoadProjection p = map_.locate(fix.position_m);
   fix.road.along_m = p.along_m;
   fix.road.lateral_m = p.lateral_m;
   // Heights from fixes with 2 satellites to spare (one clock): a 4-satellite fix's vertical error
   // is tens of metres in a canyon.
-  map_.learn_height(fix.position_m,
-                    (fix.status == FixStatus::Valid || fix.status == FixStatus::Excluded) && fix.satellites_used >= 6);
+  map_.learn_height(fix.position_m, (fix.status == FixStatus::Valid || fix.status == FixStatus::Excluded) &&
+                                        fix.satellites_used >= 6);
 }
 
 void PositioningPipeline::remember_fix(const Fix& fix) {
@@ -241,6 +221,14 @@ void PositioningPipeline::remember_fix(const Fix& fix) {
   }
   velocity_en_mps_ = v;
   have_velocity_ = have;
+  // The direction of travel outlives a stop (a car waiting at a light keeps its side of the
+  // road); a gap without fixes forgets it.
+  if (have && v.norm() >= options_.trench.min_heading_speed_mps) {
+    last_heading_en_ = v.normalized();
+    have_heading_ = true;
+  } else if (!have) {
+    have_heading_ = false;
+  }
   have_last_fix_ = true;
   last_fix_m_ = fix.position_m;
   last_fix_time_ = fix.time;

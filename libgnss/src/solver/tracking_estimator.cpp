@@ -52,10 +52,7 @@ bool TrackingEstimator::diverged(const PositionSolution& single, const Fix& sing
 
 // The single-epoch fix becomes the filter's: position, velocity, clocks, acceptance, integrity.
 void TrackingEstimator::apply_filter(const MeasurementSet& ms, const TrackingUpdate& u, Fix& fix) const {
-  fix.position_m = filter_.position_m();
-  fix.velocity_mps = filter_.velocity_mps();
-  fix.geodetic = ecef_to_geodetic(fix.position_m);
-  for (int g = 0; g < kSystemCount; ++g) fix.clock_m[g] = filter_.clock_m(g);
+  take_position(fix);
   fix.satellites_used = u.pseudoranges_accepted;
   fix.excluded_sats.clear();
   for (int i = 0; i < static_cast<int>(ms.size()); ++i) {
@@ -81,16 +78,14 @@ void TrackingEstimator::apply_filter(const MeasurementSet& ms, const TrackingUpd
 }
 
 Estimate TrackingEstimator::estimate(const EpochInput& in, Fix& fix) {
+  updated_ = false;
   EpochInput single_in = in;
   single_in.reference_models = &models_;
   const Estimate e = single_epoch_->estimate(single_in, fix);
   const bool trusted = fix.status == FixStatus::Valid || fix.status == FixStatus::Excluded;
   // Nothing usable this epoch (the all-satellite solution failed, so did the single-epoch one):
   // the filter cannot be updated; it restarts after the gap.
-  if (!e.single_epoch.valid) {
-    if (filter_.initialized() && in.road && in.road_models) road_aided(in, fix);
-    return e;
-  }
+  if (!e.single_epoch.valid) return e;
   if (!filter_.initialized()) {
     start(e.single_epoch, in.time, trusted);
     return e;
@@ -100,18 +95,37 @@ Estimate TrackingEstimator::estimate(const EpochInput& in, Fix& fix) {
     start(e.single_epoch, in.time, trusted);
     return e;
   }
-  if (in.road) filter_.constrain(*in.road);
   apply_filter(in.measurements, u, fix);
+  updated_ = true;
   return e;
+}
+
+void TrackingEstimator::take_position(Fix& fix) const {
+  fix.position_m = filter_.position_m();
+  fix.velocity_mps = filter_.velocity_mps();
+  fix.geodetic = ecef_to_geodetic(fix.position_m);
+  for (int g = 0; g < kSystemCount; ++g) fix.clock_m[g] = filter_.clock_m(g);
+}
+
+bool TrackingEstimator::apply_road(const EpochInput& in, const RoadConstraint& road,
+                                   const MeasurementResults& models, Fix& fix) {
+  if (updated_) {
+    filter_.constrain(road);
+    take_position(fix);
+    return true;
+  }
+  if (!filter_.initialized()) return false;
+  models_ = models;
+  road_aided(in, road, fix);
+  return updated_;
 }
 
 // Too few satellites for a single-epoch fix, but the road is known: the filter updates with what
 // there is and the road plane; the fix is unchecked below 4 accepted pseudoranges.
-void TrackingEstimator::road_aided(const EpochInput& in, Fix& fix) {
-  models_ = *in.road_models;
+void TrackingEstimator::road_aided(const EpochInput& in, const RoadConstraint& road, Fix& fix) {
   const TrackingUpdate u = filter_.update(in.time, in.measurements, models_, in.wls, *thresholds_);
   if (!u.ok) return;
-  filter_.constrain(*in.road);
+  filter_.constrain(road);
   if (fix.sat_results.empty())
     for (std::size_t i = 0; i < in.measurements.size(); ++i) {
       SatResult r;
@@ -123,6 +137,7 @@ void TrackingEstimator::road_aided(const EpochInput& in, Fix& fix) {
       fix.sat_results.push_back(r);
     }
   apply_filter(in.measurements, u, fix);
+  updated_ = true;
   if (u.pseudoranges_accepted < 4) {
     fix.status = FixStatus::Unchecked;
     fix.reason = FixReason::Ok;

@@ -24,7 +24,7 @@ struct CandidateSolution {
   bool valid = false;             // solved, inside and at the road's height
   bool connected = false;         // the previous epoch's segment, or reachable from it within reach
   double height_error_m = 0.0;    // solution up - (road surface + antenna height)
-  double prior_distance_m = 0.0;  // horizontal, from the prior
+  double prior_distance_m = 0.0;  // horizontal, from the prior to the candidate's lane line
   double outside_m = 0.0;         // how far the solution projects before the start or past the end
   double residual_norm = 0.0;     // sqrt of the weighted sum of squares (pseudoranges and plane row)
   bool trench_applied = false;    // the candidate's own street section classified the satellites

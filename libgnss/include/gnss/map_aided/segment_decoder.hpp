@@ -18,12 +18,17 @@ struct SegmentDecoderOptions {
   /// distance; their difference costs |d_route - d_straight| / beta (Newson & Krumm 2009: beta of
   /// a few metres for 1 Hz urban fixes; 5 m: a 1 s fix's error along the road).
   double transition_beta_m = 5.0;
+  /// Changing segment costs this much log-likelihood beyond the route term: at a junction, or
+  /// for a stopped vehicle, every segment meeting there fits the fixes about as well, and a
+  /// sequence flipping between them each epoch is less likely than one that stays (one epoch's
+  /// clear evidence overcomes it).
+  double switch_cost = 1.0;
   /// The fastest a road vehicle moves: a route longer than max_speed * dt + slack is impossible.
   double max_speed_mps = 50.0;
   double route_slack_m = 30.0;  // candidates' along-road errors and the junction margins
   /// Emission: how far a candidate's solution may be from the prior (the filter's prediction,
   /// good to metres) before it costs; and the road height's spread.
-  double prior_sigma_m = 10.0;
+  double prior_sigma_m = 3.0;
   double height_sigma_m = 5.0;
   /// A solution projecting past its segment's end is less likely on it (the junction margin lets
   /// it be a candidate): 2 m is a 1 s fix's along-road error.

@@ -22,12 +22,6 @@ struct EpochInput {
   /// When set, a single-epoch estimator copies the per-measurement models of its all-satellite
   /// solution here (atmosphere, sigma, mask: what the tracking filter updates with).
   MeasurementResults* reference_models = nullptr;
-  /// The road the map-aided stage chose (null: none). Track applies it to its filter; the
-  /// single-epoch estimators ignore it (the pipeline adopts the road solution instead).
-  const RoadConstraint* road = nullptr;
-  /// With `road`: the models of `measurements` at the prior, for a filter update on fewer
-  /// satellites than a single-epoch solution needs (the road is the missing observation).
-  const MeasurementResults* road_models = nullptr;
 };
 
 /// What an estimate leaves besides the fix: the single-epoch solution behind it.
@@ -46,6 +40,19 @@ class Estimator {
   /// Positions one epoch into `fix` (default-constructed by the caller: the fix is built in place,
   /// the hot path copies no per-satellite table).
   virtual Estimate estimate(const EpochInput& in, Fix& fix) = 0;
+  /// After estimate(), on the same input: the road the map-aided stage chose, as an observation.
+  /// `models`: the input's measurements modelled at the prior (for an update on fewer satellites
+  /// than a single-epoch solution needs). Returns true when `fix` now holds the estimator's
+  /// road-aided position; false (the default: single-epoch estimators have no memory to put it
+  /// in) lets the pipeline adopt the road-constrained solution instead.
+  virtual bool apply_road(const EpochInput& in, const RoadConstraint& road, const MeasurementResults& models,
+                          Fix& fix) {
+    (void)in;
+    (void)road;
+    (void)models;
+    (void)fix;
+    return false;
+  }
 };
 
 }  // namespace urbantoll::gnss

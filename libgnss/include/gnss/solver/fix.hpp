@@ -91,8 +91,8 @@ struct Fix {
   double test_statistic = 0.0, test_threshold = 0.0;
   int iterations = 0;
   StaticVector<SatResult, kMaxSatsPerEpoch> sat_results;  // usable satellites, in input order
-  TrenchSummary trench;  // what the Urban Trench stage did (state Off without sections)
-  RoadMatch road;        // what map-aided positioning did (state Off without roads)
+  TrenchSummary trench;        // what the Urban Trench stage did (state Off without sections)
+  RoadMatch road;              // what map-aided positioning did (state Off without roads)
   RoadRevision road_revision;  // the decoder's revised segment for the epoch its lag back, if any
 
   bool has_position() const { return status != FixStatus::None && status != FixStatus::Rejected; }

@@ -84,10 +84,11 @@ class PositioningPipeline {
   void remember_fix(const Fix& fix);
   /// The epoch's prior and the direction of travel (for the trench and the road cache).
   bool heading(Eigen::Vector2d& out) const;
-  /// Map-aided: the road cache solved and a segment chosen; the estimator's set and constraint.
+  /// Map-aided: the road cache around the epoch's fix solved and a segment chosen.
   RoadMatch match_road(const MeasurementSet& ms, const GpsTime& time, double doy, const SolveContext& context,
-                       const MeasurementSet*& set, TrenchSummary& trench);
-  void finish_road(const MeasurementSet& ms, Fix& fix);
+                       const Fix& fix);
+  /// The chosen road into the estimator, or its constrained solution as the fix.
+  void finish_road(const MeasurementSet& ms, const EpochInput& in, Fix& fix);
 
   PipelineOptions options_;
   std::shared_ptr<const IntegrityThresholds> thresholds_;
@@ -100,13 +101,15 @@ class PositioningPipeline {
   TrenchStage trench_;
   MapAidedStage map_;
   MeasurementResults road_models_;  // the estimator's set modelled at the prior (map-aided)
-  MeasurementSet trench_ms_;  // the set the trench leaves for the estimator
+  MeasurementSet trench_ms_;        // the set the trench leaves for the estimator
   // The previous fix, as the trench's prior and heading.
   bool have_last_fix_ = false;
   Eigen::Vector3d last_fix_m_{0, 0, 0};
   GpsTime last_fix_time_;
   Eigen::Vector2d velocity_en_mps_{0, 0};  // smoothed east/north velocity
   bool have_velocity_ = false;
+  Eigen::Vector2d last_heading_en_{0, 1};  // the last direction of travel while moving (map-aided)
+  bool have_heading_ = false;
 };
 
 }  // namespace urbantoll::gnss

@@ -26,12 +26,15 @@ class TrackingEstimator final : public Estimator {
   TrackingEstimator(TrackingEstimatorOptions options, std::unique_ptr<Estimator> single_epoch,
                     std::shared_ptr<const IntegrityThresholds> thresholds);
   Estimate estimate(const EpochInput& in, Fix& fix) override;
+  bool apply_road(const EpochInput& in, const RoadConstraint& road, const MeasurementResults& models,
+                  Fix& fix) override;
 
  private:
   void start(const PositionSolution& single, const GpsTime& t, bool trusted);
   bool diverged(const PositionSolution& single, const Fix& single_fix, bool trusted);
   void apply_filter(const MeasurementSet& ms, const TrackingUpdate& u, Fix& fix) const;
-  void road_aided(const EpochInput& in, Fix& fix);
+  void road_aided(const EpochInput& in, const RoadConstraint& road, Fix& fix);
+  void take_position(Fix& fix) const;
 
   TrackingEstimatorOptions options_;
   std::unique_ptr<Estimator> single_epoch_;
@@ -39,6 +42,7 @@ class TrackingEstimator final : public Estimator {
   TrackingFilter filter_;
   MeasurementResults models_;  // this epoch's all-satellite models, from the single-epoch estimator
   int divergent_epochs_ = 0;
+  bool updated_ = false;  // the filter took this epoch's measurements
 };
 
 }  // namespace urbantoll::gnss
