@@ -315,8 +315,21 @@ bool from_dds(const dds::IonosphereCoefficients& in, gnss::KlobucharCoefficients
   return true;
 }
 
+namespace {
+/// The road match of a fix: segment, along and lateral only when matched.
+void to_dds_road(const gnss::RoadMatch& m, std::string_view segment_id, dds::PositionFix& out) {
+  constexpr std::size_t kMaxSegmentId = 48;  // string<48> in the IDL
+  const bool matched = m.state == gnss::RoadState::Matched;
+  out.road_state(static_cast<std::uint8_t>(m.state));
+  out.segment_id(matched ? std::string(segment_id.substr(0, kMaxSegmentId)) : std::string());
+  out.along_m(matched ? m.along_m : 0.0);
+  out.lateral_m(matched ? m.lateral_m : 0.0);
+  out.road_margin(matched ? m.margin : 0.0);
+}
+}  // namespace
+
 void to_dds(const std::string& vehicle_id, unsigned long long sequence, const gnss::Fix& f,
-            double epoch_sent_time_s, dds::PositionFix& out) {
+            double epoch_sent_time_s, dds::PositionFix& out, std::string_view segment_id) {
   out.vehicle_id(vehicle_id);
   out.sequence_number(sequence);
   out.gps_week(f.gps_time_valid ? f.time.week() : -1);
@@ -349,6 +362,7 @@ void to_dds(const std::string& vehicle_id, unsigned long long sequence, const gn
   if (excluded.size() > 255) excluded.resize(255);
   out.excluded(excluded);
   out.epoch_sent_time_s(epoch_sent_time_s);
+  to_dds_road(f.road, segment_id, out);
 }
 
 }  // namespace urbantoll::service

@@ -5,6 +5,7 @@
 #include <urbantoll.h>
 
 #include <string>
+#include <string_view>
 
 #include "gnss/ephemeris/broadcast_records.hpp"
 #include "gnss/obs/observation.hpp"
@@ -52,9 +53,10 @@ void to_dds(const gnss::KlobucharCoefficients& k, gnss::GnssSystem system, int l
 bool from_dds(const dds::IonosphereCoefficients& in, gnss::KlobucharCoefficients& k,
               gnss::GnssSystem& system);
 
-/// Fills a PositionFix from an engine fix.
+/// Fills a PositionFix from an engine fix; `segment_id` names the matched road segment (the
+/// fix's road.key), empty without roads. Ids longer than the IDL bound (48) are cut.
 void to_dds(const std::string& vehicle_id, unsigned long long sequence, const gnss::Fix& fix,
-            double epoch_sent_time_s, dds::PositionFix& out);
+            double epoch_sent_time_s, dds::PositionFix& out, std::string_view segment_id = {});
 
 /// Absolute GPS time as seconds since 1980-01-06 and back (for ephemeris reference times).
 double gps_seconds(const gnss::GpsTime& t);

@@ -99,8 +99,10 @@ void FixCollector::write_csv(const std::string& path) const {
     const int c = std::strcmp(a->vehicle_id().c_str(), b->vehicle_id().c_str());
     return c != 0 ? c < 0 : a->sequence_number() < b->sequence_number();
   });
+  SegmentNumbers segments;
   cli::FixWriter writer(path);
-  for (const auto* f : rows) writer.write(fix_from_dds(*f));
+  writer.set_segment_names([&segments](std::uint32_t key) { return segments.name(key); });
+  for (const auto* f : rows) writer.write(fix_from_dds(*f, segments.key_of(f->segment_id().to_string())));
   writer.close();
 }
 

@@ -8,7 +8,13 @@
 
 namespace urbantoll::replay {
 
-gnss::Fix fix_from_dds(const dds::PositionFix& in) {
+std::uint32_t SegmentNumbers::key_of(const std::string& id) {
+  const auto [it, inserted] = keys_.try_emplace(id, static_cast<std::uint32_t>(names_.size()));
+  if (inserted) names_.push_back(id);
+  return it->second;
+}
+
+gnss::Fix fix_from_dds(const dds::PositionFix& in, std::uint32_t road_key) {
   gnss::Fix f;
   f.gps_time_valid = in.gps_week() >= 0;
   f.stamp_s = in.stamp_s();
@@ -38,6 +44,12 @@ gnss::Fix fix_from_dds(const dds::PositionFix& in) {
     if (const auto sat = gnss::SatId::parse(token)) f.excluded_sats.push_back(*sat);
   }
   f.excluded = static_cast<int>(f.excluded_sats.size());
+  if (in.road_state() <= static_cast<std::uint8_t>(gnss::RoadState::Matched))
+    f.road.state = static_cast<gnss::RoadState>(in.road_state());
+  f.road.key = road_key;
+  f.road.along_m = in.along_m();
+  f.road.lateral_m = in.lateral_m();
+  f.road.margin = in.road_margin();
   return f;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "gnss/map_aided/road_match.hpp"
 #include "gnss/solver/position_engine.hpp"
 
 namespace urbantoll::server {
@@ -18,6 +19,7 @@ std::uint8_t code_of(const std::string& s, int count, std::uint8_t fallback) {
 
 constexpr int kFixStatusCount = static_cast<int>(gnss::FixStatus::Rejected) + 1;
 constexpr int kSolveModeCount = static_cast<int>(gnss::SolveMode::Track) + 1;
+constexpr int kRoadStateCount = static_cast<int>(gnss::RoadState::Matched) + 1;
 
 }  // namespace
 
@@ -51,6 +53,12 @@ store::FixRecord to_record(const dds::PositionFix& f, std::int64_t time_ns) {
   r.nsat_in = f.satellites_in();
   r.excluded = f.excluded().to_string();
   r.epoch_sent_time_s = f.epoch_sent_time_s();
+  const auto state = static_cast<gnss::RoadState>(f.road_state());
+  if (f.road_state() < kRoadStateCount && state != gnss::RoadState::Off) r.road = gnss::to_string(state);
+  r.segment = f.segment_id().to_string();
+  r.along_m = f.along_m();
+  r.lateral_m = f.lateral_m();
+  r.road_margin = f.road_margin();
   return r;
 }
 
@@ -77,6 +85,11 @@ void to_dds(const store::FixRecord& r, dds::PositionFix& out) {
   out.satellites_in(static_cast<std::uint8_t>(r.nsat_in));
   out.excluded(r.excluded.size() > 255 ? r.excluded.substr(0, 255) : r.excluded);
   out.epoch_sent_time_s(r.epoch_sent_time_s);
+  out.road_state(r.road.empty() ? 0 : code_of<gnss::RoadState>(r.road, kRoadStateCount, 0));
+  out.segment_id(r.segment.size() > 48 ? r.segment.substr(0, 48) : r.segment);
+  out.along_m(r.along_m);
+  out.lateral_m(r.lateral_m);
+  out.road_margin(r.road_margin);
 }
 
 }  // namespace urbantoll::server

@@ -148,7 +148,7 @@ SqliteFixStoreOptions small_disk(Errors& errors) {
   return o;
 }
 
-TEST(SqliteFixStore, WritesRowsInWalModeWithSchemaVersion2) {
+TEST(SqliteFixStore, WritesRowsInWalModeWithSchemaVersion3) {
   TempDb db;
   {
     SqliteFixStore store(db.path());
@@ -158,7 +158,7 @@ TEST(SqliteFixStore, WritesRowsInWalModeWithSchemaVersion2) {
     EXPECT_EQ(query(db.path(), "SELECT count(*) FROM fixes"), "10\n");
   }
   EXPECT_EQ(query(db.path(), "PRAGMA journal_mode"), "wal\n");
-  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "2\n");
+  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "3\n");
   EXPECT_EQ(
       query(db.path(),
             "SELECT vehicle, time_ns, seq, week, stamp, vel_e, status, mode, nsat, nsat_in, excluded "
@@ -327,7 +327,7 @@ TEST(SqliteFixStore, MigratesAVersion1Database) {
     EXPECT_EQ(store.duplicates(), 1u);
     EXPECT_EQ(store.stored(), 1u);
   }
-  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "2\n");
+  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "3\n");
   EXPECT_EQ(query(db.path(), "SELECT count(*) FROM sqlite_master WHERE name = 'fixes_v1'"), "0\n");
   EXPECT_EQ(query(db.path(),
                   "SELECT vehicle, seq, time_ns, week, tow, stamp, vel_e, vel_n, vel_u, nsat, nsat_in, "
@@ -339,13 +339,58 @@ TEST(SqliteFixStore, MigratesAVersion1Database) {
                 "b|1|12250000000|-1|12.25|12.25|0.0|0.0|0.0|8|0|\n");
 }
 
+TEST(SqliteFixStore, StoresTheRoadMatch) {
+  TempDb db;
+  {
+    SqliteFixStore store(db.path());
+    FixRecord r = row("veh-1", 1);
+    r.road = "matched";
+    r.segment = "4256:3";
+    r.along_m = 12.5;
+    r.lateral_m = -1.25;
+    r.road_margin = 3.5;
+    store.append(r);
+    store.append(row("veh-1", 2));  // no roads: NULL road, empty segment
+    ASSERT_TRUE(store.flush());
+  }
+  EXPECT_EQ(query(db.path(),
+                  "SELECT seq, coalesce(road, 'null'), segment, along_m, lateral_m, road_margin FROM fixes "
+                  "ORDER BY seq"),
+            "1|matched|4256:3|12.5|-1.25|3.5\n2|null||0.0|0.0|0.0\n");
+}
+
+TEST(SqliteFixStore, MigratesAVersion2Database) {
+  TempDb db;
+  write_sql(db.path(),
+            "CREATE TABLE fixes(vehicle TEXT NOT NULL, time_ns INTEGER NOT NULL, seq INTEGER NOT NULL, "
+            "week INTEGER, tow REAL, stamp REAL, x REAL, y REAL, z REAL, lat REAL, lon REAL, h REAL, "
+            "vel_e REAL, vel_n REAL, vel_u REAL, status TEXT, mode TEXT, hpl REAL, vpl REAL, nsat INTEGER, "
+            "nsat_in INTEGER, excluded TEXT, PRIMARY KEY(vehicle, time_ns));"
+            "INSERT INTO fixes VALUES('a', 5, 1, 2100, 1001.5, 1001.5, 1, 2, 3, 48.1, 11.5, 500, 0, 0, 0, "
+            "'valid', 'track', 5, 7, 9, 12, 'G05');"
+            "PRAGMA user_version = 2;");
+  {
+    SqliteFixStore store(db.path());
+    EXPECT_EQ(store.summary_at_open().rows, 1u);
+    FixRecord r = row("a", 2);
+    r.road = "matched";
+    r.segment = "7:0";
+    store.append(r);
+    ASSERT_TRUE(store.flush());
+  }
+  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "3\n");
+  EXPECT_EQ(query(db.path(),
+                  "SELECT seq, coalesce(road, 'null'), coalesce(segment, 'null') FROM fixes ORDER BY seq"),
+            "1|null|null\n2|matched|7:0\n");
+}
+
 TEST(SqliteFixStore, RefusesANewerSchemaVersion) {
   TempDb db;
-  write_sql(db.path(), "CREATE TABLE fixes(x); PRAGMA user_version = 3;");
+  write_sql(db.path(), "CREATE TABLE fixes(x); PRAGMA user_version = 4;");
   const std::string msg = thrown_message([&] { SqliteFixStore store(db.path()); });
   EXPECT_NE(msg.find(db.path()), std::string::npos) << msg;
-  EXPECT_NE(msg.find("version 3"), std::string::npos) << msg;
-  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "3\n");  // untouched
+  EXPECT_NE(msg.find("version 4"), std::string::npos) << msg;
+  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "4\n");  // untouched
 }
 
 TEST(SqliteFixStore, RefusesACorruptDatabase) {

@@ -277,3 +277,42 @@ TEST(DdsConvert, EveryRejectionHasItsOwnName) {
 
 }  // namespace
 }  // namespace urbantoll::service
+
+namespace urbantoll::service {
+namespace {
+
+gnss::Fix matched_fix() {
+  gnss::Fix f;
+  f.status = gnss::FixStatus::Valid;
+  f.road.state = gnss::RoadState::Matched;
+  f.road.key = 3;
+  f.road.along_m = 12.5;
+  f.road.lateral_m = 1.75;
+  f.road.margin = 4.0;
+  return f;
+}
+
+TEST(DdsConvert, FixCarriesItsRoadMatch) {
+  dds::PositionFix out;
+  to_dds("veh-1", 7, matched_fix(), 0.0, out, "4256:3");
+  EXPECT_EQ(out.road_state(), static_cast<std::uint8_t>(gnss::RoadState::Matched));
+  EXPECT_EQ(out.segment_id().to_string(), "4256:3");
+  EXPECT_EQ(out.along_m(), 12.5);
+  EXPECT_EQ(out.lateral_m(), 1.75);
+  EXPECT_EQ(out.road_margin(), 4.0);
+}
+
+TEST(DdsConvert, UnmatchedFixHasNoSegmentAndLongIdsAreCut) {
+  gnss::Fix f = matched_fix();
+  f.road.state = gnss::RoadState::NoCandidate;
+  dds::PositionFix out;
+  to_dds("veh-1", 7, f, 0.0, out, "4256:3");
+  EXPECT_EQ(out.road_state(), static_cast<std::uint8_t>(gnss::RoadState::NoCandidate));
+  EXPECT_TRUE(out.segment_id().to_string().empty());
+  EXPECT_EQ(out.along_m(), 0.0);
+  to_dds("veh-1", 7, matched_fix(), 0.0, out, std::string(60, '9') + ":1");
+  EXPECT_EQ(out.segment_id().to_string(), std::string(48, '9'));
+}
+
+}  // namespace
+}  // namespace urbantoll::service

@@ -31,13 +31,32 @@ TEST(FixRecord, RoundTripKeepsEveryField) {
   f.satellites_in(14);
   f.excluded("G05 C11");
   f.epoch_sent_time_s(1.7e9);
+  f.road_state(4);  // matched
+  f.segment_id("123456789012:17");
+  f.along_m(42.25);
+  f.lateral_m(-1.5);
+  f.road_margin(7.125);
   const store::FixRecord r = to_record(f, 1240000000123456789);
+  EXPECT_EQ(r.road, "matched");
+  EXPECT_EQ(r.segment, "123456789012:17");
   EXPECT_EQ(r.status, "excluded");
   EXPECT_EQ(r.mode, "robust");
   EXPECT_EQ(r.time_ns, 1240000000123456789);
   dds::PositionFix back;
   to_dds(r, back);
   EXPECT_EQ(back, f);
+}
+
+TEST(FixRecord, NoRoadsIsAnEmptyRoadState) {
+  dds::PositionFix f;
+  f.road_state(0);  // off
+  const store::FixRecord r = to_record(f, 1);
+  EXPECT_TRUE(r.road.empty());
+  dds::PositionFix back;
+  to_dds(r, back);
+  EXPECT_EQ(back.road_state(), 0);
+  f.road_state(9);  // not a state: stored as none
+  EXPECT_TRUE(to_record(f, 1).road.empty());
 }
 
 TEST(FixRecord, StoreTimeIsGpsNanosecondsOrTheStamp) {

@@ -15,7 +15,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
 // Another process (an operator's sqlite3 shell, a backup) may hold the write lock for a moment;
 // longer than this, the attempt fails and is retried with back-off, so the writer never sits
 // inside SQLite for long (this also bounds the destructor beyond give_up_after).
@@ -29,11 +29,17 @@ constexpr auto kForever = std::chrono::hours(24 * 365);
 // table clustered on (vehicle, time_ns) splits pages all over; measured with 200k rows of 200
 // vehicles, 500 per transaction: rowid 5.2 s / 37 MB, WITHOUT ROWID 9.1 s / 34 MB. The key index
 // still serves the duplicate read-back (a rare path).
-constexpr const char* kCreateV2 =
+constexpr const char* kCreateV3 =
     "CREATE TABLE fixes(vehicle TEXT NOT NULL, time_ns INTEGER NOT NULL, seq INTEGER NOT NULL, "
     "week INTEGER, tow REAL, stamp REAL, x REAL, y REAL, z REAL, lat REAL, lon REAL, h REAL, "
     "vel_e REAL, vel_n REAL, vel_u REAL, status TEXT, mode TEXT, hpl REAL, vpl REAL, nsat INTEGER, "
-    "nsat_in INTEGER, excluded TEXT, PRIMARY KEY(vehicle, time_ns))";
+    "nsat_in INTEGER, excluded TEXT, road TEXT, segment TEXT, along_m REAL, lateral_m REAL, "
+    "road_margin REAL, PRIMARY KEY(vehicle, time_ns))";
+// Version 2: the same without the map-aided columns (added empty: NULL road = no roads).
+constexpr const char* kMigrateV2[] = {
+    "ALTER TABLE fixes ADD COLUMN road TEXT", "ALTER TABLE fixes ADD COLUMN segment TEXT",
+    "ALTER TABLE fixes ADD COLUMN along_m REAL", "ALTER TABLE fixes ADD COLUMN lateral_m REAL",
+    "ALTER TABLE fixes ADD COLUMN road_margin REAL"};
 // Version 1 (user_version 0): fixes(vehicle, seq, ...) keyed by (vehicle, seq). Rows that collide
 // on the new key keep the first one written (rowid order), as the store does for new rows.
 constexpr const char* kMigrateV1 =
@@ -44,12 +50,14 @@ constexpr const char* kMigrateV1 =
 // First write wins: a re-sent epoch (vehicle retry, server restart) keeps its original fix.
 constexpr const char* kInsert =
     "INSERT INTO fixes(vehicle, time_ns, seq, week, tow, stamp, x, y, z, lat, lon, h, vel_e, vel_n, "
-    "vel_u, status, mode, hpl, vpl, nsat, nsat_in, excluded) "
+    "vel_u, status, mode, hpl, vpl, nsat, nsat_in, excluded, road, segment, along_m, lateral_m, "
+    "road_margin) "
     "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, "
-    "?21, ?22) ON CONFLICT(vehicle, time_ns) DO NOTHING";
+    "?21, ?22, ?23, ?24, ?25, ?26, ?27) ON CONFLICT(vehicle, time_ns) DO NOTHING";
 constexpr const char* kSelect =
     "SELECT seq, week, tow, stamp, x, y, z, lat, lon, h, vel_e, vel_n, vel_u, status, mode, hpl, vpl, "
-    "nsat, nsat_in, excluded FROM fixes WHERE vehicle = ?1 AND time_ns = ?2";
+    "nsat, nsat_in, excluded, road, segment, along_m, lateral_m, road_margin FROM fixes "
+    "WHERE vehicle = ?1 AND time_ns = ?2";
 
 /// The key of version 1 rows, as the server computes it for new ones.
 std::int64_t epoch_time_ns(int week, double tow) {
@@ -146,6 +154,14 @@ void bind_text(sqlite3_stmt* st, int col, const std::string& s) {
   sqlite3_bind_text(st, col, s.data(), static_cast<int>(s.size()), SQLITE_STATIC);
 }
 
+/// NULL for an empty string (a fix without roads has no road state).
+void bind_optional_text(sqlite3_stmt* st, int col, const std::string& s) {
+  if (s.empty())
+    sqlite3_bind_null(st, col);
+  else
+    bind_text(st, col, s);
+}
+
 double seconds_since(Clock::time_point t, Clock::time_point now) {
   return std::chrono::duration<double>(now - t).count();
 }
@@ -223,16 +239,26 @@ void SqliteFixStore::create_or_migrate() {
     throw std::runtime_error(path_ + ": " + sqlite3_errmsg(db_.get()));
   exec("BEGIN IMMEDIATE");
   try {
-    if (v1) exec("ALTER TABLE fixes RENAME TO fixes_v1");
-    exec(kCreateV2);
-    if (v1) exec(kMigrateV1);
-    if (v1) exec("DROP TABLE fixes_v1");
+    if (version == 2) {
+      for (const char* sql : kMigrateV2) exec(sql);
+    } else {
+      create_v3(v1);
+    }
     exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
     exec("COMMIT");
   } catch (...) {
     sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
+}
+
+// A new table, or one from version 1's rows (in the open transaction).
+void SqliteFixStore::create_v3(bool v1) {
+  if (v1) exec("ALTER TABLE fixes RENAME TO fixes_v1");
+  exec(kCreateV3);
+  if (!v1) return;
+  exec(kMigrateV1);
+  exec("DROP TABLE fixes_v1");
 }
 
 void SqliteFixStore::read_summary() {
@@ -489,6 +515,11 @@ int SqliteFixStore::insert_row(Pending& p) {
   sqlite3_bind_int(st, 20, r.nsat);
   sqlite3_bind_int(st, 21, r.nsat_in);
   bind_text(st, 22, r.excluded);
+  bind_optional_text(st, 23, r.road);
+  bind_text(st, 24, r.segment);
+  sqlite3_bind_double(st, 25, r.along_m);
+  sqlite3_bind_double(st, 26, r.lateral_m);
+  sqlite3_bind_double(st, 27, r.road_margin);
   const int rc = step(st);
   if (rc != SQLITE_OK) return rc;
   p.inserted = sqlite3_changes(db_.get()) > 0;  // 0: DO NOTHING, the key was already stored
@@ -517,6 +548,11 @@ int SqliteFixStore::read_existing(const FixRecord& appended) {
     e.nsat = sqlite3_column_int(st, 17);
     e.nsat_in = sqlite3_column_int(st, 18);
     e.excluded = column_text(st, 19);
+    e.road = column_text(st, 20);
+    e.segment = column_text(st, 21);
+    e.along_m = sqlite3_column_double(st, 22);
+    e.lateral_m = sqlite3_column_double(st, 23);
+    e.road_margin = sqlite3_column_double(st, 24);
   }
   sqlite3_reset(st);
   return SQLITE_OK;

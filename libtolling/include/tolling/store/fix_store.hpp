@@ -29,6 +29,10 @@ struct FixRecord {
   int nsat = 0;          // satellites used
   int nsat_in = 0;       // satellites in the epoch
   std::string excluded;  // space-separated satellite ids
+  // Map-aided positioning (serve --roads); schema version 3.
+  std::string road;     // gnss::to_string(RoadState), empty without roads
+  std::string segment;  // the matched segment's id ("<way>:<k>"), empty unless matched
+  double along_m = 0.0, lateral_m = 0.0, road_margin = 0.0;
   /// Not stored: travels with the row to the commit callback (the epoch's sent time, for latency).
   double epoch_sent_time_s = 0.0;
 };
