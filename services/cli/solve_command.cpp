@@ -1,7 +1,6 @@
 // `urbantoll solve`: positions every epoch of a RINEX or smartLoc observation file.
 #include <chrono>
 #include <cstdio>
-#include <deque>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -12,13 +11,13 @@
 
 #include "commands.hpp"
 #include "common/positioning_settings.hpp"
+#include "common/revised_fixes.hpp"
 #include "common/road_map.hpp"
 #include "common/split_list.hpp"
 #include "common/trench_sections.hpp"
 #include "fix_writer.hpp"
 #include "gnss/core/constants.hpp"
 #include "gnss/ephemeris/nav_store.hpp"
-#include "gnss/map_aided/road_fix.hpp"
 #include "gnss/rinex/nav_reader.hpp"
 #include "gnss/rinex/obs_reader.hpp"
 #include "gnss/smartloc/smartloc_reader.hpp"
@@ -128,25 +127,19 @@ int run_solve(const SolveArgs& a) {
   long epochs = 0;
   gnss::ObsEpoch epoch;
   // Map-aided fixes wait for the decoder's revision (its lag) before they are written.
-  const std::size_t lag = roads && options.map_aided.selection == gnss::RoadSelectionRule::Decoder
-                              ? static_cast<std::size_t>(options.map_aided.decoder.lag_epochs)
-                              : 0;
-  std::deque<gnss::Fix> pending;
-  auto write_oldest = [&] {
-    writer.write(pending.front());
-    residuals.write(pending.front());
-    pending.pop_front();
+  struct NoTag {};
+  service::RevisedFixes<NoTag> held(service::road_lag_epochs(options, roads != nullptr));
+  auto write = [&](const gnss::Fix& f, NoTag&) {
+    writer.write(f);
+    residuals.write(f);
   };
   auto handle = [&](std::uint64_t bytes) {
-    pending.push_back(pipeline.solve(epoch, context));
-    const gnss::Fix& fix = pending.back();
-    for (gnss::Fix& p : pending)
-      if (gnss::apply_road_revision(fix.road_revision, p)) break;
+    gnss::Fix fix = pipeline.solve(epoch, context);
     ++by_status[fix.status];
     ++by_road[fix.road.state];
     if (fix.status == gnss::FixStatus::None) ++no_fix_by_reason[fix.reason];
     ++epochs;
-    if (pending.size() > lag) write_oldest();  // `fix` may be gone after this
+    held.push(std::move(fix), NoTag{}, write);
     bar.update(bytes);
   };
   if (smartloc) {
@@ -158,7 +151,7 @@ int run_solve(const SolveArgs& a) {
     gnss::RinexObsReader reader(a.obs, ro);
     while (reader.next(epoch)) handle(reader.bytes_read());
   }
-  while (!pending.empty()) write_oldest();
+  held.flush(write);
   bar.finish();
   writer.close();
   residuals.close();
