@@ -39,6 +39,7 @@ void EpochProcessor::reject(EpochRejection r, const dds::GnssEpoch& s) {
 }
 
 void EpochProcessor::tick(Clock::time_point now) {
+  release_quiet(now);
   if (ctx_.idle_timeout_s <= 0) return;
   // Sweep a tenth of the timeout apart (at least a second): a vehicle leaves at most 10 % late.
   const auto timeout =
@@ -128,10 +129,15 @@ void count_trench(const gnss::TrenchSummary& t, ServerMetrics& m) {
                                      std::memory_order_relaxed);
   m.trench_dropped_satellites.fetch_add(static_cast<std::uint64_t>(t.dropped), std::memory_order_relaxed);
 }
+
+void count_road(const gnss::RoadMatch& r, ServerMetrics& m) {
+  if (r.state == gnss::RoadState::Off) return;
+  m.road_epochs[static_cast<std::size_t>(r.state)].fetch_add(1, std::memory_order_relaxed);
+}
 }  // namespace
 
 gnss::Fix EpochProcessor::solve(VehicleState& v, Order order, const gnss::NavStore& nav) {
-  const gnss::SolveContext context{&nav, ctx_.sections};
+  const gnss::SolveContext context{&nav, ctx_.sections, ctx_.roads};
   if (order == Order::Late) {
     // An epoch older than the vehicle's newest (re-sent after a restart) cannot enter its tracking
     // filter: a single-epoch pipeline positions it, the vehicle's own is left as it is.
@@ -151,13 +157,45 @@ gnss::Fix EpochProcessor::solve(VehicleState& v, Order order, const gnss::NavSto
   return fix;
 }
 
-void EpochProcessor::store(const std::string& id, const dds::GnssEpoch& s, VehicleState& v,
+void EpochProcessor::store(const std::string& id, const HeldFixTag& tag, VehicleState& v,
                            const gnss::Fix& fix) {
   // Published by the store once committed (serve_command): a fix a vehicle receives is stored.
+  std::string_view segment;
+  if (ctx_.roads && fix.road.state == gnss::RoadState::Matched)
+    segment = ctx_.roads->segment(fix.road.key).id;
   dds::PositionFix out;
-  service::to_dds(id, s.sequence_number(), fix, s.sent_time_s(), out);
-  v.store_ticket = ctx_.store->append(to_record(out, store_time_ns(epoch_)));
+  service::to_dds(id, tag.sequence, fix, tag.sent_time_s, out, segment);
+  v.store_ticket = ctx_.store->append(to_record(out, tag.time_ns));
   v.has_fix_instance = true;
+}
+
+void EpochProcessor::hold_or_store(const std::string& id, const HeldFixTag& tag, VehicleState& v,
+                                   gnss::Fix fix, Order order) {
+  // A late epoch was positioned by a pipeline of its own (no decoder history): nothing revises it.
+  if (ctx_.road_lag == 0 || order == Order::Late) return store(id, tag, v, fix);
+  if (!v.held) v.held = std::make_unique<HeldFixes>(ctx_.road_lag);
+  v.held->push(std::move(fix), tag, [&](const gnss::Fix& f, const HeldFixTag& t) { store(id, t, v, f); });
+}
+
+void EpochProcessor::release_held(const std::string& id, VehicleState& v) {
+  if (!v.held || v.held->empty()) return;
+  ctx_.metrics->road_fixes_released_early.fetch_add(v.held->size(), std::memory_order_relaxed);
+  v.held->flush([&](const gnss::Fix& f, const HeldFixTag& t) { store(id, t, v, f); });
+}
+
+void EpochProcessor::release_quiet(Clock::time_point now) {
+  // Once a second at most: held fixes wait for newer epochs, a vehicle that went quiet sends none.
+  if (ctx_.road_lag == 0 || now - last_release_ < std::chrono::seconds(1)) return;
+  last_release_ = now;
+  const auto cutoff =
+      now - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ctx_.held_release_s));
+  vehicles_.for_each([&](const std::string& id, VehicleState& v) {
+    if (v.last_seen < cutoff) release_held(id, v);
+  });
+}
+
+void EpochProcessor::release_all_held() {
+  vehicles_.for_each([this](const std::string& id, VehicleState& v) { release_held(id, v); });
 }
 
 void EpochProcessor::process(EpochItem& item) {
@@ -193,7 +231,9 @@ void EpochProcessor::process(EpochItem& item) {
     m.sender_positions_capped.fetch_add(1, std::memory_order_relaxed);
   m.solve.observe(seconds_since(t_solve));
   count_trench(fix.trench, m);
-  store(id, s, v, fix);
+  count_road(fix.road, m);
+  const HeldFixTag tag{s.sequence_number(), s.sent_time_s(), store_time_ns(epoch_)};
+  hold_or_store(id, tag, v, std::move(fix), order);
 }
 
 }  // namespace urbantoll::server

@@ -18,6 +18,7 @@
 #include "server/vehicle_allow_list.hpp"
 #include "server/vehicle_registry.hpp"
 #include "server/writer_directory.hpp"
+#include "tolling/map/road_network.hpp"
 #include "tolling/store/fix_store.hpp"
 
 namespace urbantoll::server {
@@ -26,6 +27,11 @@ namespace urbantoll::server {
 struct ProcessingContext {
   gnss::PipelineOptions pipeline_options;               // checked (validate) by the caller
   const gnss::StreetSectionSource* sections = nullptr;  // Urban Trench sections (--trench), or none
+  const map::RoadNetwork* roads = nullptr;              // map-aided positioning (--roads), or none
+  /// Fixes held per vehicle for the decoder's revision (service::road_lag_epochs; 0 = none held).
+  std::size_t road_lag = 0;
+  /// A vehicle silent this long has its held fixes released with the decisions made so far.
+  double held_release_s = 5.0;
   std::shared_ptr<const gnss::IntegrityThresholds> thresholds;
   /// Epoch times later than the server clock plus this, or jumping ahead of their vehicle's last
   /// epoch by more than the server time elapsed plus this, are refused.
@@ -48,8 +54,11 @@ class EpochProcessor {
  public:
   explicit EpochProcessor(const ProcessingContext& ctx) : ctx_(ctx) {}
   void process(EpochItem& item);
-  /// Periodic work of the shard (ShardPool::Tick): evicts idle vehicles.
+  /// Periodic work of the shard (ShardPool::Tick): releases quiet vehicles' held fixes, evicts
+  /// idle vehicles.
   void tick(std::chrono::steady_clock::time_point now);
+  /// Releases every vehicle's held fixes (at shutdown, once the workers stopped).
+  void release_all_held();
   const VehicleRegistry& vehicles() const { return vehicles_; }
 
  private:
@@ -63,12 +72,17 @@ class EpochProcessor {
                                       std::chrono::steady_clock::time_point now, Order& order) const;
   VehicleState& admit(const std::string& id, VehicleState* v, const EpochItem& item, Order order);
   gnss::Fix solve(VehicleState& v, Order order, const gnss::NavStore& nav);
-  void store(const std::string& id, const dds::GnssEpoch& s, VehicleState& v, const gnss::Fix& fix);
+  void store(const std::string& id, const HeldFixTag& tag, VehicleState& v, const gnss::Fix& fix);
+  void hold_or_store(const std::string& id, const HeldFixTag& tag, VehicleState& v, gnss::Fix fix,
+                     Order order);
+  void release_held(const std::string& id, VehicleState& v);
+  void release_quiet(std::chrono::steady_clock::time_point now);
 
   const ProcessingContext& ctx_;
   VehicleRegistry vehicles_;
   gnss::ObsEpoch epoch_;  // reused: large fixed-capacity buffers
   std::chrono::steady_clock::time_point last_sweep_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_release_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace urbantoll::server

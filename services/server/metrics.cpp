@@ -123,6 +123,16 @@ std::string render_prometheus(const ServerMetrics& m, const MetricGauges& g) {
   counter(out, "urbantoll_trench_dropped_satellites_total",
           "Satellites the Urban Trench kept from the estimator (--nlos exclude, or beyond correction).",
           m.trench_dropped_satellites.load(std::memory_order_relaxed));
+  out +=
+      "# HELP urbantoll_road_epochs_total Epochs map-aided positioning saw (--roads), by its road state.\n"
+      "# TYPE urbantoll_road_epochs_total counter\n";
+  for (const gnss::RoadState st : {gnss::RoadState::NoPrior, gnss::RoadState::NoCandidate,
+                                   gnss::RoadState::NoValid, gnss::RoadState::Matched})
+    line(out, "urbantoll_road_epochs_total", std::string("state=\"") + gnss::to_string(st) + "\"",
+         static_cast<double>(m.road_epochs[static_cast<std::size_t>(st)].load(std::memory_order_relaxed)));
+  counter(out, "urbantoll_road_fixes_released_early_total",
+          "Fixes released before the decoder's lag passed (their vehicle went quiet, or shutdown).",
+          m.road_fixes_released_early.load(std::memory_order_relaxed));
   if (g.store_health) {
     const store::StoreHealth h = g.store_health();
     gauge(out, "urbantoll_store_healthy", "1 while the store commits, 0 while its commits fail.",

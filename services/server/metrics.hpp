@@ -55,6 +55,10 @@ struct ServerMetrics {
   std::array<std::atomic<std::uint64_t>, 4> trench_epochs{};
   std::atomic<std::uint64_t> trench_nlos_satellites{0};     // predicted NLOS or blocked
   std::atomic<std::uint64_t> trench_dropped_satellites{0};  // not given to the estimator
+  // Map-aided positioning (--roads): epochs by RoadState (off, no-prior, no-candidate, no-valid,
+  // matched), as solved (before the decoder's revision); held fixes released early (vehicle quiet).
+  std::array<std::atomic<std::uint64_t>, 5> road_epochs{};
+  std::atomic<std::uint64_t> road_fixes_released_early{0};
   LatencyHistogram queue_wait, solve, store, end_to_end;
 
   void reject(service::EpochRejection r) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/revised_fixes.hpp"
+#include "common/road_map.hpp"
 #include "common/trench_sections.hpp"
 #include "gnss/rinex/nav_reader.hpp"
 #include "server/fix_record.hpp"
@@ -53,12 +55,23 @@ DdsContextOptions dds_options(const ServerConfig& cfg, WriterDirectory& writers)
   return o;
 }
 
-std::unique_ptr<trench::SectionIndex> load_sections(const ServerConfig& cfg) {
+std::shared_ptr<const trench::SectionIndex> load_sections(const ServerConfig& cfg) {
   if (cfg.positioning.trench.empty()) return nullptr;
   std::string summary;
   auto index = service::load_trench_sections(cfg.positioning.trench, &summary);
   spdlog::info("serve: Urban Trench: {}, NLOS policy {}", summary, cfg.positioning.nlos);
   return index;
+}
+
+/// The road network of --roads (with the trench sections, if any), once for every shard.
+std::unique_ptr<map::RoadNetwork> load_roads(const ServerConfig& cfg,
+                                             std::shared_ptr<const trench::SectionIndex> sections) {
+  if (cfg.positioning.roads.empty()) return nullptr;
+  std::string summary;
+  auto roads = service::load_road_network(cfg.positioning.roads, std::move(sections), &summary);
+  spdlog::info("serve: roads: {}, selection {}, lag {} epochs", summary, cfg.positioning.road_selection,
+               cfg.positioning.road_lag);
+  return roads;
 }
 
 ProcessingContext processing_context(const ServerConfig& cfg) {
@@ -103,6 +116,7 @@ Server::Server(const ServerConfig& cfg)
       book_(read_nav_files(cfg.nav, metrics_)),
       admission_(cfg.allow_list),
       sections_(load_sections(cfg)),
+      roads_(load_roads(cfg, sections_)),
       ctx_(processing_context(cfg)),
       writers_(kEpochTopic),
       dds_(dds_options(cfg, writers_)),
@@ -111,6 +125,8 @@ Server::Server(const ServerConfig& cfg)
   if (admission_.enabled())
     spdlog::info("serve: allow-list {}: {} vehicles admitted", cfg.allow_list, admission_.size());
   ctx_.sections = sections_.get();
+  ctx_.roads = roads_.get();
+  ctx_.road_lag = service::road_lag_epochs(ctx_.pipeline_options, roads_ != nullptr);
   ctx_.admission = &admission_;
   ctx_.writers = &writers_;
   ctx_.metrics = &metrics_;
@@ -187,6 +203,8 @@ ServerSummary Server::stop() {
   epoch_subscriber_->stop();
   eph_subscriber_->stop();
   pool_->drain_and_stop();
+  // The workers are gone: their vehicles' held fixes go to the store from here.
+  for (const auto& p : processors_) p->release_all_held();
   if (!store_->flush(kShutdownFlush))
     spdlog::error("serve: the store did not commit every fix within {} s ({}); giving up on the rest",
                   std::chrono::duration<double>(kShutdownFlush).count(), unhealthy_reason(*store_));

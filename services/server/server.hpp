@@ -22,6 +22,7 @@
 #include "server/shard_pool.hpp"
 #include "server/vehicle_allow_list.hpp"
 #include "server/writer_directory.hpp"
+#include "tolling/map/road_network.hpp"
 #include "tolling/store/sqlite_fix_store.hpp"
 #include "tolling/trench/section_index.hpp"
 
@@ -64,7 +65,8 @@ class Server {
   ServerMetrics metrics_;
   EphemerisBook book_;
   VehicleAdmission admission_;
-  std::unique_ptr<trench::SectionIndex> sections_;  // --trench, or null
+  std::shared_ptr<const trench::SectionIndex> sections_;  // --trench, or null
+  std::unique_ptr<map::RoadNetwork> roads_;               // --roads, or null; read-only, shared
   ProcessingContext ctx_;
   WriterDirectory writers_;
   DdsContext dds_;

@@ -13,12 +13,17 @@ VehicleState& VehicleRegistry::create(const std::string& id) {
   return it->second;
 }
 
+void VehicleRegistry::for_each(const std::function<void(const std::string&, VehicleState&)>& fn) {
+  for (auto& [id, v] : vehicles_) fn(id, v);
+}
+
 std::size_t VehicleRegistry::evict_idle(
     std::chrono::steady_clock::time_point cutoff, std::uint64_t answered,
     const std::function<void(const std::string&, const VehicleState&)>& on_evict) {
   std::size_t evicted = 0;
   for (auto it = vehicles_.begin(); it != vehicles_.end();) {
-    if (it->second.last_seen < cutoff && it->second.store_ticket <= answered) {
+    const VehicleState& v = it->second;
+    if (v.last_seen < cutoff && v.store_ticket <= answered && (!v.held || v.held->empty())) {
       if (on_evict) on_evict(it->first, it->second);
       it = vehicles_.erase(it);
       ++evicted;

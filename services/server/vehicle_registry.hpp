@@ -11,10 +11,20 @@
 #include <string>
 #include <unordered_map>
 
+#include "common/revised_fixes.hpp"
 #include "gnss/solver/positioning_pipeline.hpp"
 #include "server/writer_directory.hpp"
 
 namespace urbantoll::server {
+
+/// What a held fix needs to be stored once released: its epoch's sequence number, sent time and
+/// store key.
+struct HeldFixTag {
+  std::uint64_t sequence = 0;
+  double sent_time_s = 0.0;
+  std::int64_t time_ns = 0;
+};
+using HeldFixes = service::RevisedFixes<HeldFixTag>;
 
 struct VehicleState {
   std::uint64_t last_seq = 0;
@@ -25,6 +35,7 @@ struct VehicleState {
   bool has_fix_instance = false;   // a fix was written: its DDS instance is unregistered at eviction
   std::uint64_t store_ticket = 0;  // of its last fix row: evicted only once the store answered it
   std::unique_ptr<gnss::PositioningPipeline> pipeline;  // created with the first accepted epoch
+  std::unique_ptr<HeldFixes> held;  // --roads with a decoder lag: fixes awaiting their revision
 };
 
 class VehicleRegistry {
@@ -34,8 +45,11 @@ class VehicleRegistry {
   /// Creates the state of a vehicle whose first epoch was accepted.
   VehicleState& create(const std::string& id);
   std::size_t size() const { return count_.load(std::memory_order_relaxed); }
-  /// Removes every vehicle not heard since `cutoff` whose last fix row the store has answered
-  /// (store_ticket <= answered: its fix is published, so its DDS instance exists to unregister),
+  /// Calls fn(id, state) for every vehicle.
+  void for_each(const std::function<void(const std::string&, VehicleState&)>& fn);
+  /// Removes every vehicle not heard since `cutoff` that holds no fix and whose last fix row the
+  /// store has answered (store_ticket <= answered: its fix is published, so its DDS instance exists
+  /// to unregister),
   /// calling on_evict(id, state) for each; returns how many. A vehicle that comes back starts
   /// afresh (new engine, checks from its next epoch).
   std::size_t evict_idle(std::chrono::steady_clock::time_point cutoff, std::uint64_t answered,

@@ -1,6 +1,6 @@
 # Sourced by the end-to-end scripts: check reporting (ok / bad, which sets fail=1), a free loopback
 # port, a bounded stop of a server process (SIGTERM, then SIGKILL), and the comparison of two fixes
-# CSVs (offline solve against the fixes a replay received over DDS).
+# CSVs (offline solve against the fixes a replay received over DDS, road segments too).
 fail=0
 ok() { echo "  ok   $1"; }
 bad() { echo "  FAIL $1"; fail=1; }
@@ -27,23 +27,33 @@ stop_bounded() {
   return "$rc"
 }
 
-# same_fixes A.csv B.csv: same rows (week, tow, status, whether positioned) and positions to 1 mm;
-# prints the first differing rows and fails otherwise.
+# same_fixes A.csv B.csv [roads]: same rows (week, tow, status, whether positioned) and positions to
+# 1 mm; with `roads` also the same road state and segment, along_m and lateral_m to 1 cm. Prints
+# the first differing rows and fails otherwise.
 same_fixes() {
-  python3 - "$1" "$2" << 'PY'
+  python3 - "$1" "$2" "${3:-}" << 'PY'
 import csv, sys
 a = list(csv.DictReader(open(sys.argv[1])))
 b = list(csv.DictReader(open(sys.argv[2])))
+roads = sys.argv[3] == "roads"
 if len(a) != len(b):
     sys.exit(f"    {len(a)} solve rows, {len(b)} replay rows")
+def same_road(r, s):
+    if r["road"] != s["road"] or r["segment"] != s["segment"]:
+        return False
+    return not r["segment"] or max(abs(float(r[k]) - float(s[k])) for k in ("along_m", "lateral_m")) <= 0.011
 diff = 0
 for i, (r, s) in enumerate(zip(a, b)):
     same = r["week"] == s["week"] and r["tow"] == s["tow"] and r["status"] == s["status"] and bool(r["x"]) == bool(s["x"])
     if same and r["x"]:
         same = max(abs(float(r[k]) - float(s[k])) for k in "xyz") <= 1e-3
+    if same and roads:
+        same = same_road(r, s)
     if not same:
         if diff < 3:
-            print(f"    row {i + 2}: solve {r['tow']} {r['status']} {r['x']} | replay {s['tow']} {s['status']} {s['x']}")
+            road = lambda t: f" {t['road']} {t['segment']} {t['along_m']} {t['lateral_m']}" if roads else ""
+            print(f"    row {i + 2}: solve {r['tow']} {r['status']} {r['x']}{road(r)} | "
+                  f"replay {s['tow']} {s['status']} {s['x']}{road(s)}")
         diff += 1
 if diff:
     sys.exit(f"    {diff} of {len(a)} rows differ")
