@@ -86,6 +86,24 @@ PY
 roads_run roads --roads "$osm"
 roads_run roads+trench --roads "$osm" --trench "$sections"
 
+# Shutdown releases the held fixes: the server stops right after the replay, before its vehicles
+# count as quiet (5 s), and still stores a fix for every epoch it took.
+w=$work/shutdown
+mkdir -p "$w"
+"$bin/urbantoll" serve --domain $domain --db "$w/db" --metrics-port "$port" --duration 120 --roads "$osm" \
+  > "$w/serve.log" 2>&1 &
+server_pid=$!
+for _ in $(seq 100); do curl -sf "http://127.0.0.1:$port/metrics" > /dev/null && break; sleep 0.1; done
+timeout 90 "$bin/urbantoll" replay --domain $domain --settle 2 --source "$obs1" "$obs2" --nav "$nav" \
+  --wait-fixes 0 > "$w/replay.out" 2> "$w/replay.err" || { cat "$w/replay.err"; exit 1; }
+sleep 1
+stop_bounded "$server_pid" || bad "shutdown: server did not stop cleanly"
+server_pid=""
+read -r taken stored < <(sed -n 's/^serve: epochs \([0-9]*\),.* stored \([0-9]*\),.*/\1 \2/p' "$w/serve.log")
+[ "${taken:-0}" -gt 0 ] && [ "$stored" -eq "$taken" ] &&
+  ok "shutdown: a fix stored for each of the $taken epochs taken (held fixes released at stop)" ||
+  bad "shutdown: ${stored:-?} fixes stored of ${taken:-?} epochs"
+
 # A broken roads file is refused at start, naming the file.
 printf '{"type":"FeatureCollection","features":[{"type":"Feature"' > "$work/broken-roads.geojson"
 if timeout 30 "$bin/urbantoll" serve --domain $domain --db "$work/db2" --metrics-port 0 --duration 5 \
