@@ -46,9 +46,17 @@ CONFIGS = {
     "fusion+map": (["--mode", "spp", "--road-method", "fusion"], None, False),
     "track+map": (["--mode", "track"], None, False),
     "track+map+trench": (["--mode", "track"], None, True),
+    # the paper's Figs. 3-4: 3 satellites only, along or across the road axis
+    "3-along spp+map": (["--mode", "spp", "--sat-subset", "along:3"], None, False),
+    "3-across spp+map": (["--mode", "spp", "--sat-subset", "across:3"], None, False),
+    "3-along track+map": (["--mode", "track", "--sat-subset", "along:3"], None, False),
+    "3-across track+map": (["--mode", "track", "--sat-subset", "across:3"], None, False),
+    "3-along spp": (["--mode", "spp", "--sat-subset", "along:3"], None, False),
 }
 MAP_CONFIGS = {"paper", "paper-fusion", "spp+map", "spp+map lag0", "fusion+map", "track+map",
-               "track+map+trench"}
+               "track+map+trench", "3-along spp+map", "3-across spp+map", "3-along track+map",
+               "3-across track+map"}
+DEFAULT_CONFIGS = [c for c in CONFIGS if not c.startswith("3-")]
 
 
 def run(cmd, check=True):
@@ -201,7 +209,7 @@ def solve_all(bin_dir, data, run_dir, roads_file, sections, name, flags):
     nav = os.path.join(data, NAV)
     jobs = []
     for v in sorted(f[:-4] for f in os.listdir(run_dir) if f.endswith(".obs")):
-        out = os.path.join(run_dir, f"{v}.{name.replace(' ', '_').replace('+', 'p')}.csv")
+        out = os.path.join(run_dir, f"{v}.{name.replace(' ', '_').replace('+', 'p').replace(',', '')}.csv")
         cmd = [f"{bin_dir}/urbantoll", "solve", "--obs", os.path.join(run_dir, v + ".obs"), "--nav", nav,
                "--systems", "G", "--quiet", "--out", out, *flags]
         if name in MAP_CONFIGS:
@@ -274,7 +282,7 @@ def main():
     p.add_argument("--seeds", default="11,12")
     p.add_argument("--vehicles", type=int, default=8)
     p.add_argument("--duration", type=int, default=300)
-    p.add_argument("--configs", default=",".join(CONFIGS))
+    p.add_argument("--configs", default=",".join(DEFAULT_CONFIGS))
     p.add_argument("--json", help="write the table as JSON too")
     a = p.parse_args()
     a.configs = a.configs.split(",")

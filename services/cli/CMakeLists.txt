@@ -1,7 +1,7 @@
 # The urbantoll program: solve, eval, serve, replay, sim, trench, roads. Each subcommand's command line lives
 # beside its library (services/server/serve_command.cpp, services/replay/replay_command.cpp,
 # services/sim/sim_command.cpp); services/cli holds the entry point, solve, eval, trench and roads.
-add_executable(urbantoll main.cpp solve_command.cpp eval_command.cpp trench_command.cpp trench_learn_command.cpp
+add_executable(urbantoll main.cpp solve_command.cpp sat_subset.cpp eval_command.cpp trench_command.cpp trench_learn_command.cpp
   roads_command.cpp
   ${CMAKE_SOURCE_DIR}/services/server/serve_command.cpp
   ${CMAKE_SOURCE_DIR}/services/replay/replay_command.cpp

@@ -21,8 +21,10 @@
 #include "gnss/rinex/nav_reader.hpp"
 #include "gnss/rinex/obs_reader.hpp"
 #include "gnss/smartloc/smartloc_reader.hpp"
+#include "gnss/solver/measurement_builder.hpp"
 #include "gnss/solver/positioning_pipeline.hpp"
 #include "progress.hpp"
+#include "sat_subset.hpp"
 
 namespace urbantoll::cli {
 namespace {
@@ -34,6 +36,7 @@ struct SolveArgs {
   std::string out = "-";
   bool quiet = false;
   std::string residuals;                     // per-satellite CSV, empty = none
+  std::string sat_subset;                    // hidden: along:N | across:N (evaluation)
   service::PositioningSettings positioning;  // the options `serve` shares (common/positioning_settings)
 };
 
@@ -133,8 +136,22 @@ int run_solve(const SolveArgs& a) {
     writer.write(f);
     residuals.write(f);
   };
+  // Hidden evaluation aid: only N satellites along / across the road (sat_subset.hpp).
+  std::unique_ptr<SatelliteSubset> subset;
+  if (!a.sat_subset.empty()) subset = std::make_unique<SatelliteSubset>(a.sat_subset);
+  auto solve_subset = [&](const gnss::ObsEpoch& ep) {
+    gnss::MeasurementSet ms;
+    gnss::build_measurements(ep, smartloc ? nullptr : &nav, options.build, ms, nullptr);
+    subset->select(ms);
+    gnss::Fix f = pipeline.solve_measurements(
+        ms, ep.time, ep.gps_time_valid ? gnss::day_of_year(ep.time) : 180.0, context);
+    f.stamp_s = ep.stamp_s;
+    f.satellites_in = static_cast<int>(ep.sats.size());
+    return f;
+  };
   auto handle = [&](std::uint64_t bytes) {
-    gnss::Fix fix = pipeline.solve(epoch, context);
+    gnss::Fix fix = subset ? solve_subset(epoch) : pipeline.solve(epoch, context);
+    if (subset) subset->observe(fix);
     ++by_status[fix.status];
     ++by_road[fix.road.state];
     if (fix.status == gnss::FixStatus::None) ++no_fix_by_reason[fix.reason];
@@ -201,6 +218,8 @@ std::function<int()> add_solve_command(CLI::App& app) {
   for (const auto& o : positioning) o.add_flag(*s, *args);
   s->add_option("--residuals", args->residuals, "Also write per-satellite residuals (CSV) to this file");
   s->add_flag("--quiet", args->quiet, "No summary on stderr");
+  // Evaluation only (docs/results/map-matching.md, the paper's Figs. 3-4); not part of the contract.
+  s->add_option("--sat-subset", args->sat_subset, "along:N | across:N satellites per epoch")->group("");
   return [args] { return run_solve(*args); };
 }
 

@@ -50,6 +50,7 @@ std::string MapAidedOptions::validate() const {
   if (!(lane_offset_fraction >= 0.0 && lane_offset_fraction <= 1.0))
     return "map-aided lane_offset_fraction must be in [0, 1]";
   if (!(connect_reach_m >= 0.0)) return "map-aided connect_reach_m must be >= 0";
+  if (!(constrain_min_margin >= 0.0)) return "map-aided constrain_min_margin must be >= 0";
   return {};
 }
 

@@ -188,11 +188,16 @@ void PositioningPipeline::finish_road(const MeasurementSet& ms, const EpochInput
   // The estimator takes the road as an observation when it can (Track: into its filter, also on
   // fewer satellites than a single-epoch fix needs); otherwise the road-constrained solution is
   // the fix.
-  road_models(map_.observations(), ms, in.measurements, road_models_);
-  const bool from_estimator = estimator_->apply_road(in, map_.constraint(), road_models_, fix);
-  fix.road.road_solution = !from_estimator;
-  if (!from_estimator)
-    adopt_road_solution(map_.chosen().solution, ms, *thresholds_, epoch_wls_.elevation_mask_rad, fix);
+  const bool ambiguous = fix.road.margin < options_.map_aided.constrain_min_margin;
+  if (ambiguous && fix.has_position()) {
+    fix.road.road_solution = false;  // labelled, not constrained
+  } else {
+    road_models(map_.observations(), ms, in.measurements, road_models_);
+    const bool from_estimator = estimator_->apply_road(in, map_.constraint(), road_models_, fix);
+    fix.road.road_solution = !from_estimator;
+    if (!from_estimator)
+      adopt_road_solution(map_.chosen().solution, ms, *thresholds_, epoch_wls_.elevation_mask_rad, fix);
+  }
   const RoadProjection p = map_.locate(fix.position_m);
   fix.road.along_m = p.along_m;
   fix.road.lateral_m = p.lateral_m;

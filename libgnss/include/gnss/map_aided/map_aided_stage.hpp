@@ -55,6 +55,12 @@ struct MapAidedOptions {
   /// Classify and correct the satellites in each candidate's own street section (when sections
   /// are known) rather than in the section at the prior.
   bool trench_per_candidate = true;
+  /// A fix the estimator positioned itself (4 satellites and more) is constrained to the chosen
+  /// road only when the choice leads the runner-up by this margin (log-likelihood, or residual
+  /// norm for the residual rule): at a junction two segments fit alike, and pulling the fix onto
+  /// the wrong one's lane costs more than the road gains. Below it the fix keeps its position
+  /// and gets the segment as a label. 0 = always constrain.
+  double constrain_min_margin = 2.0;
   std::string validate() const;  // empty when usable
 };
 

@@ -26,9 +26,10 @@ struct SegmentDecoderOptions {
   /// The fastest a road vehicle moves: a route longer than max_speed * dt + slack is impossible.
   double max_speed_mps = 50.0;
   double route_slack_m = 30.0;  // candidates' along-road errors and the junction margins
-  /// Emission: how far a candidate's solution may be from the prior (the filter's prediction,
-  /// good to metres) before it costs; and the road height's spread.
-  double prior_sigma_m = 3.0;
+  /// Emission: how far this epoch's own fix (the prior) is from the candidate's lane line: 1.5 m,
+  /// the horizontal error of a filtered urban fix (docs/results/map-matching.md: 3 m and 10 m
+  /// matched fewer segments); and the road height's spread.
+  double prior_sigma_m = 1.5;
   double height_sigma_m = 5.0;
   /// A solution projecting past its segment's end is less likely on it (the junction margin lets
   /// it be a candidate): 2 m is a 1 s fix's along-road error.
