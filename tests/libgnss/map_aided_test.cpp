@@ -382,6 +382,88 @@ TEST(MapAidedPipeline, TrackModeKeepsTheFilterOnTheRoad) {
   EXPECT_LT(lateral[lateral.size() / 2], 1.5);
 }
 
+/// A hand-made candidate at `along_m` on segment `key` of `roads` (solution and tests set directly).
+CandidateSolution at(const TestRoads& roads, std::uint32_t key, double along_m, double sse) {
+  std::array<RoadCandidate, 8> found{};
+  const TestRoads::Seg& seg = roads.segs[key];
+  const Eigen::Vector2d dir = (seg.b - seg.a).normalized();
+  const Eigen::Vector2d p = seg.a + along_m * dir;
+  const int n = roads.candidates_near(ecef_of({p.x(), p.y(), 0.0}), 200.0, found);
+  CandidateSolution c;
+  for (int k = 0; k < n; ++k)
+    if (found[k].key == key) c.plane = make_road_plane(found[k], LocalTangentFrame::at(hong_kong().rx));
+  c.solution.valid = true;
+  c.solution.on_road.along_m = along_m;
+  c.solution.position_m = ecef_of({p.x(), p.y(), 1.5});
+  c.solution.weighted_sse = sse;
+  c.valid = true;
+  return c;
+}
+
+TEST(SegmentDecoder, TheLagRevisesAJunctionDecisionWithTheRoadTakenAfterIt) {
+  // North on A (0 then 2); B leaves the junction at (0, 50) eastwards, one way. At the junction
+  // epoch B fits slightly better; the next epochs are on A beyond it, unreachable from B.
+  TestRoads roads;
+  roads.segs.push_back({{0, 0}, {0, 50}, false, 3.5});
+  roads.segs.push_back({{0, 50}, {60, 50}, true, 3.5});
+  roads.segs.push_back({{0, 50}, {0, 100}, false, 3.5});
+  SegmentDecoderOptions o;
+  o.lag_epochs = 2;
+  SegmentDecoder d(o);
+  auto epoch = [&](double t, std::initializer_list<CandidateSolution> cs) {
+    CandidateSolutions c;
+    for (const CandidateSolution& x : cs) c.push_back(x);
+    return c[d.step(t, c, roads, nullptr)].plane.candidate.key;
+  };
+  EXPECT_EQ(epoch(0, {at(roads, 0, 40, 1.0)}), 0u);
+  EXPECT_EQ(epoch(1, {at(roads, 0, 49.5, 3.0), at(roads, 1, 0.5, 0.5)}), 1u);  // lag 0: B
+  EXPECT_EQ(epoch(2, {at(roads, 2, 10, 1.0)}), 2u);
+  EXPECT_EQ(epoch(3, {at(roads, 2, 20, 1.0)}), 2u);
+  const SegmentDecision late = d.decided(2);  // the junction epoch, revised
+  ASSERT_TRUE(late.valid);
+  EXPECT_DOUBLE_EQ(late.time_s, 1.0);
+  EXPECT_EQ(late.hypothesis.key, 0u);
+  EXPECT_FALSE(d.decided(3).valid);  // beyond the configured lag
+}
+
+TEST(SegmentDecoder, AStoppedVehicleJitteringBackwardsStaysOnItsOneWaySegment) {
+  TestRoads roads;
+  roads.segs.push_back({{0, 0}, {0, 100}, true, 3.5});
+  roads.segs.push_back({{0, 100}, {0, 200}, true, 3.5});
+  SegmentDecoder d(SegmentDecoderOptions{});
+  const double along[] = {98.0, 98.6, 97.9, 98.3, 97.5};
+  for (int k = 0; k < 5; ++k) {
+    CandidateSolutions c;
+    c.push_back(at(roads, 0, along[k], 1.0));
+    c.push_back(at(roads, 1, 0.0, 1.0));
+    c.back().outside_m = 100.0 - along[k];
+    c.back().solution.on_road.along_m = along[k] - 100.0;
+    EXPECT_EQ(d.step(k, c, roads, nullptr), 0) << k;
+  }
+}
+
+TEST(MapAidedPipeline, TrackOnThreeSatellitesKeepsItsFilterOnTheRoad) {
+  const TestRoads roads = turn_roads();
+  PositioningPipeline pipe(map_options(SolveMode::Track));
+  SolveContext ctx;
+  ctx.roads = &roads;
+  int three = 0;
+  for (int k = 0; k < 9; ++k) {
+    const auto [key, truth] = drive(k);
+    const MeasurementSet ms = ranges(truth, k < 5 ? 8 : 3, 0.5, 400 + k);
+    const Fix f = pipe.solve_measurements(ms, GpsTime::from_week_tow(2050, 100000.0 + k), 180.0, ctx);
+    ASSERT_TRUE(f.has_position()) << k;
+    if (k < 5) continue;
+    ++three;
+    EXPECT_EQ(f.road.key, key) << k;
+    EXPECT_FALSE(f.road.road_solution) << k;  // the filter's position, not a snapshot
+    EXPECT_GT(f.velocity_mps.norm(), 5.0) << k;
+    const Eigen::Vector3d d = ecef_to_enu(f.position_m, ecef_of(truth));
+    EXPECT_LT(std::hypot(d.x(), d.y()), 3.0) << k;
+  }
+  EXPECT_EQ(three, 4);
+}
+
 TEST(MapAided, OptionsValidate) {
   MapAidedOptions o;
   EXPECT_EQ(o.validate(), "");
