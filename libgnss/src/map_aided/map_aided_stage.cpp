@@ -148,12 +148,11 @@ RoadMatch MapAidedStage::apply(const MeasurementSet& ms, const Eigen::Vector3d& 
       height_.known() ? options_.learned_height_tolerance_m : options_.validity.height_tolerance_m;
   bool off_height = false;
   for (int k = 0; k < found; ++k) {
-    CandidateSolution c;
+    CandidateSolution& c = candidates_.push_back(CandidateSolution{});
     c.plane = make_road_plane(found_[k], frame_);
     solve_candidate(ms, heading_en, roads, sections, trench, wls, gps_tow_s, day_of_year, c);
     check_candidate(options_.validity, height_.offset_m(), tolerance, c);
     off_height |= c.solution.valid && c.inside && !c.height_ok;
-    candidates_.push_back(c);
     match.valid += c.valid;
   }
   height_.note_epoch(off_height && match.valid == 0);

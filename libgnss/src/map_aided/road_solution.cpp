@@ -43,7 +43,9 @@ double linearise(const RoadObservations& obs, const RoadLeastSquares& p, const C
   b.setZero(u);
   const Eigen::Vector3d x = position_of(p, theta);
   double sse = 0.0;
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1> h(u);
+  // A row has k position entries and a 1 in its clock's column: accumulated entry by entry (a
+  // dense outer product of the 9-wide row costs 4 times as much).
+  std::array<double, 3> hp{};
   for (std::size_t i = 0; i < obs.size(); ++i) {
     const RoadObservation& o = obs[i];
     const Eigen::Vector3d los = o.sat_enu - x;
@@ -52,11 +54,15 @@ double linearise(const RoadObservations& obs, const RoadLeastSquares& p, const C
     const int col = cc.col[o.clock_group];
     const double r = o.range_m - rho - theta(col);
     const double w = 1.0 / (o.sigma_m * o.sigma_m);
-    h.setZero();
-    for (int c = 0; c < k; ++c) h(c) = -e.dot(p.basis.col(c));
-    h(col) = 1.0;
-    n.noalias() += w * h * h.transpose();
-    b.noalias() += w * r * h;
+    for (int c = 0; c < k; ++c) hp[c] = -e.dot(p.basis.col(c));
+    for (int c = 0; c < k; ++c) {
+      for (int d = 0; d < k; ++d) n(c, d) += w * hp[c] * hp[d];
+      n(c, col) += w * hp[c];
+      n(col, c) += w * hp[c];
+      b(c) += w * r * hp[c];
+    }
+    n(col, col) += w;
+    b(col) += w * r;
     sse += w * r * r;
     if (out) {
       out->residual_m.push_back(r);
@@ -66,10 +72,11 @@ double linearise(const RoadObservations& obs, const RoadLeastSquares& p, const C
   if (p.plane_sigma_m > 0.0) {
     const double w = 1.0 / (p.plane_sigma_m * p.plane_sigma_m);
     const double r = -p.plane_normal.dot(x - p.p0_enu);
-    h.setZero();
-    for (int c = 0; c < k; ++c) h(c) = p.plane_normal.dot(p.basis.col(c));
-    n.noalias() += w * h * h.transpose();
-    b.noalias() += w * r * h;
+    for (int c = 0; c < k; ++c) hp[c] = p.plane_normal.dot(p.basis.col(c));
+    for (int c = 0; c < k; ++c) {
+      for (int d = 0; d < k; ++d) n(c, d) += w * hp[c] * hp[d];
+      b(c) += w * r * hp[c];
+    }
     sse += w * r * r;
   }
   return sse;

@@ -39,15 +39,16 @@ double SegmentDecoder::transition(const SegmentHypothesis& from, const Candidate
                                   const RoadCandidates& roads) const {
   const double reach = options_.max_speed_mps * dt + options_.route_slack_m;
   const RoadPosition target{to.plane.candidate.key, to.solution.on_road.along_m};
+  const double straight = (to.solution.position_m - from.position_m).norm();
   double route = roads.route_distance_m(from.position, target, reach);
   // A slow or stopped vehicle's fixes jitter back and forth along the road: a step backwards no
   // longer than the fixes' noise is that noise, not a U-turn (nor a loop round the block on a
-  // one-way street).
-  const double back = roads.route_distance_m(target, from.position, options_.backward_tolerance_m);
-  if (back < route) route = back;
+  // one-way street). Only asked when the forward route does not already fit.
+  if (!(route <= straight + options_.backward_tolerance_m)) {
+    const double back = roads.route_distance_m(target, from.position, options_.backward_tolerance_m);
+    if (back < route) route = back;
+  }
   if (!std::isfinite(route)) return -std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d d = to.solution.position_m - from.position_m;
-  const double straight = d.norm();
   const double stay = from.key == to.plane.candidate.key ? 0.0 : options_.switch_cost;
   return -std::fabs(route - straight) / options_.transition_beta_m - stay;
 }
