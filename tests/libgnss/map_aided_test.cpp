@@ -163,12 +163,7 @@ MeasurementSet ranges(const Eigen::Vector3d& truth, int n, double sigma_m = 0.0,
 }
 
 WlsOptions plain_wls() {
-  WlsOptions o;
-  o.iono = IonoModel::None;
-  o.troposphere = false;
-  o.weighting = WeightModel::Uniform;
-  o.model_variances = false;
-  o.sigma0_m = 1.0;
+  WlsOptions o = test::plain_wls_options();
   o.elevation_mask_rad = 0.0;
   return o;
 }

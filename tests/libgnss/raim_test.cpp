@@ -53,15 +53,7 @@ std::vector<double> bias_on(std::size_t k, double b) {
   return v;
 }
 
-WlsOptions plain_options() {
-  WlsOptions o;
-  o.iono = IonoModel::None;
-  o.troposphere = false;
-  o.weighting = WeightModel::Uniform;
-  o.sigma0_m = kSigma;
-  o.model_variances = false;
-  return o;
-}
+WlsOptions plain_options() { return test::plain_wls_options(kSigma); }
 
 // Independent linear algebra of the weighted model, in ENU.
 struct Model {

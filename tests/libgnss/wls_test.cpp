@@ -55,15 +55,7 @@ MeasurementSet make_set(const Frame& f, const std::vector<SatSpec>& sky) {
   return ms;
 }
 
-WlsOptions plain_options() {
-  WlsOptions o;
-  o.iono = IonoModel::None;
-  o.troposphere = false;
-  o.weighting = WeightModel::Uniform;
-  o.sigma0_m = 1.0;
-  o.model_variances = false;
-  return o;
-}
+WlsOptions plain_options() { return test::plain_wls_options(); }
 
 const Frame& munich() {
   static const Frame f = make_frame(48.137, 11.575, 519.0);

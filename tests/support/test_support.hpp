@@ -15,6 +15,7 @@
 
 #include "gnss/core/constants.hpp"
 #include "gnss/core/sat_id.hpp"
+#include "gnss/solver/wls_options.hpp"
 
 namespace urbantoll::test {
 
@@ -86,6 +87,18 @@ inline Eigen::Vector3d satellite_at(const Frame& f, double az_deg, double el_deg
   const double b = f.rx.dot(l);
   const double d = -b + std::sqrt(b * b - f.rx.squaredNorm() + orbit_radius_m * orbit_radius_m);
   return f.rx + d * l;
+}
+
+/// The solver's options for synthetic ranges that carry geometry and clock only: no atmosphere
+/// models, uniform weights of `sigma0_m`, no model variances.
+inline gnss::WlsOptions plain_wls_options(double sigma0_m = 1.0) {
+  gnss::WlsOptions o;
+  o.iono = gnss::IonoModel::None;
+  o.troposphere = false;
+  o.weighting = gnss::WeightModel::Uniform;
+  o.sigma0_m = sigma0_m;
+  o.model_variances = false;
+  return o;
 }
 
 /// One satellite of a synthetic sky.
