@@ -16,6 +16,7 @@ Metrics (per configuration, over every truth epoch of every vehicle):
              where the vehicle starts turning, a metre or two from the node
   route      length-weighted: the truth's distance travelled on epochs with the true segment
   along/cross  median |error| along and across the direction of travel (truth); h, 3d medians
+--oracle adds `truth-nearest`: the segment nearest to the true position itself.
 """
 import argparse
 import csv
@@ -109,6 +110,9 @@ class Roads:
         t = 0.0 if l2 == 0 else max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / l2))
         return math.hypot(ax + t * dx - p[0], ay + t * dy - p[1])
 
+    def nearest(self, p):
+        return min(self.segs, key=lambda s: self.distance(p, s))
+
     def neighbours(self, a, b):
         if a not in self.nodes or b not in self.nodes:
             return False
@@ -200,7 +204,7 @@ def simulate(bin_dir, data, city, seed, vehicles, duration, out):
 
 def derived_sections(bin_dir, roads_file, city, out):
     path = os.path.join(out, "derived-sections.geojson")
-    if not os.path.exists(path) and roads_file:
+    if not os.path.exists(path):
         run([f"{bin_dir}/urbantoll", "trench", "derive", "--city", roads_file, "--out", path])
     return path if os.path.exists(path) else None
 
@@ -247,6 +251,19 @@ def evaluate(run_dir, outputs, roads):
     return tally
 
 
+def oracle(run_dir, roads):
+    """The segment nearest to the TRUE position, scored like the rest: how far the labels allow."""
+    tally = Tally()
+    for v in sorted(f[:-10] for f in os.listdir(run_dir) if f.endswith(".truth.csv") and f != "truth.csv"):
+        truth = read_csv(os.path.join(run_dir, v + ".truth.csv"))
+        dirs = directions(truth)
+        for i, t in enumerate(truth):
+            fix = dict(t)
+            fix["segment"] = roads.nearest(roads.en(float(t["lon"]), float(t["lat"])))
+            tally.add(t, truth[i + 1] if i + 1 < len(truth) else None, dirs[i], fix, roads)
+    return tally
+
+
 def run_city(a, city, seed):
     run_dir = os.path.join(a.out, f"{tag(city)}-s{seed}")
     os.makedirs(run_dir, exist_ok=True)
@@ -255,8 +272,12 @@ def run_city(a, city, seed):
     _, roads_file = city_source(city, a.data)
     roads_file = roads_file or os.path.join(run_dir, "roads.geojson")
     roads = Roads(os.path.join(run_dir, "roads.geojson"))
-    sections = derived_sections(a.bin, roads_file if roads_file.endswith(".osm") else None, city, run_dir)
+    # OSM cities: sections derived from the buildings; simulator scenes: their true sections
+    sections = (os.path.join(run_dir, "sections.geojson") if city.startswith("scene:")
+                else derived_sections(a.bin, roads_file, city, run_dir))
     results, outs = {}, {}
+    if a.oracle:
+        results["truth-nearest"] = oracle(run_dir, roads)
     for name in a.configs:
         flags, method, _ = CONFIGS[name]
         if method:
@@ -284,6 +305,8 @@ def main():
     p.add_argument("--duration", type=int, default=300)
     p.add_argument("--configs", default=",".join(DEFAULT_CONFIGS))
     p.add_argument("--json", help="write the table as JSON too")
+    p.add_argument("--oracle", action="store_true",
+                   help="also score the segment nearest to the true position (what the labels allow)")
     a = p.parse_args()
     a.configs = a.configs.split(",")
     for c in a.configs:
