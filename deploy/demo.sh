@@ -5,6 +5,8 @@
 #  2. The service: starts `urbantoll serve` (SQLite store, Fast DDS on loopback) in the background,
 #     replays the same drive as a small fleet with `urbantoll replay`, waits for the fixes, prints a
 #     summary and the accuracy of one vehicle's fixes received over DDS, then stops the server (SIGTERM).
+#  3. Map-aided positioning: a simulated vehicle on the London St George's map solved with --roads
+#     and --trench (sections derived from the map's buildings); its share of epochs on the true segment.
 # Environment: URBANTOLL_BIN (build/bin), URBANTOLL_OUT (out/), URBANTOLL_DOMAIN (DDS domain, 0),
 # URBANTOLL_VEHICLES (5), URBANTOLL_SPEED (200 x real time, or max), URBANTOLL_METRICS_PORT (9464).
 set -euo pipefail
@@ -85,3 +87,25 @@ if command -v sqlite3 > /dev/null; then
 else
   echo "database: $db (server log $out/serve.log)"
 fi
+echo
+
+# --- Map-aided positioning: a simulated vehicle on the London St George's map -------------------
+london=$here/tests/data/osm-london-st-georges/st_georges_cycletrack.osm
+gps_nav=$here/tests/data/rtklib-static-2005/brdc1820.10n
+sim_out=$out/london-sim
+echo "== urbantoll sim + solve --roads --trench: 2 vehicles x 120 s on London St George's (GPS)"
+"$bin/urbantoll" sim --city "$london" --nav "$gps_nav" --systems G --duration 120 --vehicles 2 --seed 5 \
+  --out "$sim_out" --quiet
+"$bin/urbantoll" trench derive --city "$london" --out "$sim_out/sections.derived.geojson" 2> "$out/trench-derive.log"
+"$bin/urbantoll" solve --quiet --obs "$sim_out/sim-0001.obs" --nav "$gps_nav" --systems G \
+  --roads "$london" --trench "$sim_out/sections.derived.geojson" --out "$out/london-map-fixes.csv"
+python3 - "$out/london-map-fixes.csv" "$sim_out/sim-0001.truth.csv" << 'PY'
+import csv, sys
+fixes = {round(float(r["tow"]), 3): r for r in csv.DictReader(open(sys.argv[1]))}
+truth = list(csv.DictReader(open(sys.argv[2])))
+on = sum(1 for t in truth if fixes.get(round(float(t["tow"]), 3), {}).get("segment") == t["segment"])
+matched = sum(1 for r in fixes.values() if r["road"] == "matched")
+print(f"map-aided           sim-0001: {matched} of {len(fixes)} epochs matched to a road segment, "
+      f"{100.0 * on / len(truth):.1f}% on the simulator's true segment")
+print(f"                    fixes with segment, along_m, lateral_m, road_margin: {sys.argv[1]}")
+PY
