@@ -231,6 +231,39 @@ TEST(MapAided, PlaneFusionBracketsEliminationAndFreeLeastSquares) {
   EXPECT_GT(tight.weighted_sse, loose.weighted_sse);
 }
 
+TEST(MapAided, APredictionSteadiesThreeSatellitesAlongOneAxis) {
+  // Three satellites in the road's own vertical plane, all north (a north-south street's sky):
+  // the along-road coordinate and the height trade against the clock, and 2 m of noise moves the
+  // snapshot solution by tens of metres. A prediction 1 m off steadies it; it is no measurement
+  // (the degrees of freedom and the residual sum are the pseudoranges' own).
+  const test::Sky along_road = {
+      {GnssSystem::Gps, 1, 0, 30}, {GnssSystem::Gps, 2, 0, 45}, {GnssSystem::Gps, 3, 0, 60}};
+  const Eigen::Vector3d truth(1.75, 60.0, 1.5);
+  MeasurementSet ms;
+  const double noise[] = {2.0, -2.0, 1.5};
+  for (int i = 0; i < 3; ++i) {
+    Measurement m;
+    m.sat = SatId{GnssSystem::Gps, static_cast<std::uint8_t>(i + 1)};
+    m.sat_position_m = test::satellite_at(hong_kong(), along_road[i].az_deg, along_road[i].el_deg);
+    m.range_m = (m.sat_position_m - ecef_of(truth)).norm() + kClock_m + noise[i];
+    m.carrier_freq_hz = kFreqL1_hz;
+    m.sat_in_reception_frame = true;
+    m.atmosphere_corrected = true;
+    ms.push_back(m);
+  }
+  const RoadCase s(ms, road({0, 0}, {0, 150}));
+  const RoadSolution free = solve_unknown_elimination(s.obs, s.plane, s.frame, 1.75, {0, 0, 0});
+  const RoadPrior prior{s.frame.enu(ecef_of(truth + Eigen::Vector3d(0.0, 1.0, -1.0))), 1.5, 4.0};
+  const RoadSolution steadied = solve_unknown_elimination(s.obs, s.plane, s.frame, 1.75, {0, 0, 0}, prior);
+  ASSERT_TRUE(free.valid && steadied.valid);
+  const double free_err = (free.position_m - ecef_of(truth)).norm();
+  const double steadied_err = (steadied.position_m - ecef_of(truth)).norm();
+  EXPECT_GT(free_err, 10.0);
+  EXPECT_LT(steadied_err, 3.0);
+  EXPECT_EQ(steadied.dof, free.dof);
+  EXPECT_EQ(steadied.rows, 3);
+}
+
 CandidateSolution candidate(const RoadCase& s, double lateral = 0.0) {
   CandidateSolution c;
   c.plane = s.plane;

@@ -51,6 +51,8 @@ std::string MapAidedOptions::validate() const {
     return "map-aided lane_offset_fraction must be in [0, 1]";
   if (!(connect_reach_m >= 0.0)) return "map-aided connect_reach_m must be >= 0";
   if (!(constrain_min_margin >= 0.0)) return "map-aided constrain_min_margin must be >= 0";
+  if (!(predicted_prior_sigma_h_m > 0.0) || !(predicted_prior_sigma_v_m > 0.0))
+    return "map-aided predicted_prior_sigma_h_m and predicted_prior_sigma_v_m must be > 0";
   return {};
 }
 
@@ -103,9 +105,10 @@ void MapAidedStage::solve_candidate(const MeasurementSet& ms, const Eigen::Vecto
   // Step 2: the constrained solution.
   const double lateral_sigma =
       std::max(0.5, c.plane.candidate.half_width_m * (c.lateral_offset_m == 0.0 ? 0.577 : 0.289));
-  c.solution = options_.method == RoadMethod::UnknownElimination
-                   ? solve_unknown_elimination(*obs, c.plane, frame_, c.lateral_offset_m, start)
-                   : solve_plane_fusion(*obs, c.plane, frame_, c.lateral_offset_m, lateral_sigma, start);
+  c.solution =
+      options_.method == RoadMethod::UnknownElimination
+          ? solve_unknown_elimination(*obs, c.plane, frame_, c.lateral_offset_m, start, prior_)
+          : solve_plane_fusion(*obs, c.plane, frame_, c.lateral_offset_m, lateral_sigma, start, prior_);
   // How far this epoch's own fix (the prior) is from the vehicle's lane on the candidate: the
   // evidence nearest-segment matching uses, beside the residuals.
   const double beyond = std::max({0.0, -at_prior.along_m, at_prior.along_m - c.plane.length_m});
@@ -124,7 +127,8 @@ void MapAidedStage::mark_connected(const RoadCandidates& roads) {
 RoadMatch MapAidedStage::apply(const MeasurementSet& ms, const Eigen::Vector3d& prior_m,
                                const Eigen::Vector2d* heading_en, double time_s, const RoadCandidates& roads,
                                const StreetSectionSource* sections, TrenchStage& trench,
-                               const WlsOptions& wls, double gps_tow_s, double day_of_year) {
+                               const WlsOptions& wls, double gps_tow_s, double day_of_year,
+                               bool prior_predicted) {
   RoadMatch match;
   match.method = options_.method;
   chosen_ = -1;
@@ -142,6 +146,9 @@ RoadMatch MapAidedStage::apply(const MeasurementSet& ms, const Eigen::Vector3d& 
   }
   frame_ = LocalTangentFrame::at(prior_m);
   prior_enu_ = Eigen::Vector3d::Zero();
+  prior_ = prior_predicted
+               ? RoadPrior{prior_enu_, options_.predicted_prior_sigma_h_m, options_.predicted_prior_sigma_v_m}
+               : RoadPrior{};
   build_road_observations(ms, wls, gps_tow_s, day_of_year, prior_m, frame_, base_);
   // Step 2: one constrained solution per candidate, and its tests.
   const double tolerance =

@@ -79,6 +79,17 @@ double linearise(const RoadObservations& obs, const RoadLeastSquares& p, const C
     }
     sse += w * r * r;
   }
+  if (p.prior.sigma_h_m > 0.0)
+    for (int a = 0; a < 3; ++a) {
+      const double sigma = a < 2 ? p.prior.sigma_h_m : p.prior.sigma_v_m;
+      const double w = 1.0 / (sigma * sigma);
+      const double r = p.prior.enu(a) - x(a);
+      for (int c = 0; c < k; ++c) hp[c] = p.basis(a, c);
+      for (int c = 0; c < k; ++c) {
+        for (int d = 0; d < k; ++d) n(c, d) += w * hp[c] * hp[d];
+        b(c) += w * r * hp[c];
+      }
+    }
   return sse;
 }
 

@@ -4,7 +4,7 @@ namespace urbantoll::gnss {
 
 RoadSolution solve_unknown_elimination(const RoadObservations& obs, const RoadPlane& plane,
                                        const LocalTangentFrame& frame, double lateral_m,
-                                       const Eigen::Vector3d& start_enu) {
+                                       const Eigen::Vector3d& start_enu, const RoadPrior& prior) {
   // Position = (centre line + lateral offset) + s * along + z * up: the across-road coordinate
   // is eliminated, s and z remain.
   RoadLeastSquares p;
@@ -15,6 +15,7 @@ RoadSolution solve_unknown_elimination(const RoadObservations& obs, const RoadPl
   p.position_parameters = 2;
   const RoadProjection s = plane.project(start_enu);
   p.start_enu = plane.point(s.along_m, lateral_m, start_enu.z());
+  p.prior = prior;
   return solve_road_least_squares(obs, p, plane, frame);
 }
 

@@ -180,8 +180,11 @@ RoadMatch PositioningPipeline::match_road(const MeasurementSet& ms, const GpsTim
     return road;
   }
   const Eigen::Vector2d h = last_heading_en_;
+  // Too few satellites for a fix while a filter tracks the vehicle: its prediction is the prior,
+  // and worth weighing into every candidate's solution.
+  const bool predicted = !fix.has_position() && options_.mode == SolveMode::Track && have_velocity_;
   return map_.apply(ms, prior, have_heading_ ? &h : nullptr, time_s, *context.roads, context.sections,
-                    trench_, epoch_wls_, time.tow_s(), doy);
+                    trench_, epoch_wls_, time.tow_s(), doy, predicted);
 }
 
 void PositioningPipeline::finish_road(const MeasurementSet& ms, const EpochInput& in, Fix& fix) {

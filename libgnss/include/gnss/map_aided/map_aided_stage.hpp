@@ -61,6 +61,11 @@ struct MapAidedOptions {
   /// the wrong one's lane costs more than the road gains. Below it the fix keeps its position
   /// and gets the segment as a label. 0 = always constrain.
   double constrain_min_margin = 2.0;
+  /// With too few satellites for a fix (3 along one street), the road-constrained solution has no
+  /// redundancy and an ill-determined along-road coordinate and height (tens of metres off in
+  /// the simulated London runs): a tracking filter's prediction, good to about 1.5 m across and
+  /// 4 m in height after a second, enters each candidate's solution as a soft observation.
+  double predicted_prior_sigma_h_m = 1.5, predicted_prior_sigma_v_m = 4.0;
   std::string validate() const;  // empty when usable
 };
 
@@ -70,10 +75,13 @@ class MapAidedStage {
 
   /// One epoch: candidates around `prior_m`, solved and selected. `sections` (may be null) gives
   /// street sections when the roads do not; `trench` is the pipeline's stage (its LOS law is
-  /// learned once, from the chosen candidate). Allocation-free.
+  /// learned once, from the chosen candidate). `prior_predicted`: the prior is a tracking filter's
+  /// prediction and this epoch has too few satellites for a fix of its own; each candidate's
+  /// solution then takes the prediction as a soft observation. Allocation-free.
   RoadMatch apply(const MeasurementSet& ms, const Eigen::Vector3d& prior_m, const Eigen::Vector2d* heading_en,
                   double time_s, const RoadCandidates& roads, const StreetSectionSource* sections,
-                  TrenchStage& trench, const WlsOptions& wls, double gps_tow_s, double day_of_year);
+                  TrenchStage& trench, const WlsOptions& wls, double gps_tow_s, double day_of_year,
+                  bool prior_predicted = false);
 
   /// After a Matched apply: the chosen candidate, the set its trench left (or the input set) and
   /// whether its trench applied.
@@ -114,6 +122,7 @@ class MapAidedStage {
   CandidateSolutions candidates_;
   LocalTangentFrame frame_;
   Eigen::Vector3d prior_enu_{0, 0, 0};
+  RoadPrior prior_;
   RoadObservations base_, trial_;
   MeasurementSet trench_set_, chosen_set_;
   TrenchSummary chosen_trench_;

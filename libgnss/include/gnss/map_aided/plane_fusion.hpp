@@ -10,6 +10,6 @@ namespace urbantoll::gnss {
 /// `lateral_sigma_m`", starting at `start_enu`. Needs as many rows (plane included) as unknowns.
 RoadSolution solve_plane_fusion(const RoadObservations& obs, const RoadPlane& plane,
                                 const LocalTangentFrame& frame, double lateral_m, double lateral_sigma_m,
-                                const Eigen::Vector3d& start_enu);
+                                const Eigen::Vector3d& start_enu, const RoadPrior& prior = {});
 
 }  // namespace urbantoll::gnss

@@ -38,6 +38,15 @@ struct RoadSolution {
   Eigen::Matrix3d position_cov_enu = Eigen::Matrix3d::Zero();
 };
 
+/// A position known beforehand (a filter's prediction), observed with these horizontal / vertical
+/// sigmas (0: none). It steadies a solution whose satellites leave the along-road coordinate or
+/// the height poorly determined (3 satellites along one street); it enters neither the weighted
+/// sum of squares nor the degrees of freedom (it is no measurement of this epoch).
+struct RoadPrior {
+  Eigen::Vector3d enu{0, 0, 0};
+  double sigma_h_m = 0.0, sigma_v_m = 0.0;
+};
+
 /// The constrained problem: position = p0 + basis * theta (basis columns orthonormal, 2 or 3),
 /// plus, when plane_sigma_m > 0, the pseudo-observation normal . (position - p0) = 0.
 struct RoadLeastSquares {
@@ -47,6 +56,7 @@ struct RoadLeastSquares {
   Eigen::Vector3d plane_normal{0, 0, 0};
   double plane_sigma_m = 0.0;
   Eigen::Vector3d start_enu{0, 0, 0};  // where the iteration starts (on the constraint)
+  RoadPrior prior;
 };
 
 /// Gauss-Newton on the observations (clocks per constellation group). Allocation-free.
