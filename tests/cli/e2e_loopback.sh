@@ -9,15 +9,7 @@ data=$2
 hk=$data/urbannav-hk-tst-2019-drive
 nav=$hk/hksc1180.19n,$hk/hksc1180.19b
 domain=46
-work=$(mktemp -d)
-server_pid=""
-cleanup() {
-  if [ -n "$server_pid" ]; then stop_bounded "$server_pid" || true; fi
-  fastdds shm clean > /dev/null 2>&1 || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-port=$(free_port)
+server_test_scratch  # $work, $server_pid, $port; cleaned up on exit
 
 "$bin/urbantoll" solve --quiet --obs "$hk/COM3_190428_124409.obs" --nav "$nav" --out "$work/solve.csv"
 "$bin/urbantoll" serve --domain $domain --db "$work/db" --metrics-port "$port" --duration 120 > "$work/serve.log" 2>&1 &

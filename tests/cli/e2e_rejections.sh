@@ -10,15 +10,7 @@ bin=$1
 data=$2
 hk=$data/urbannav-hk-tst-2019-drive
 domain=47
-work=$(mktemp -d)
-server_pid=""
-cleanup() {
-  if [ -n "$server_pid" ]; then stop_bounded "$server_pid" || true; fi
-  fastdds shm clean > /dev/null 2>&1 || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-port=$(free_port)
+server_test_scratch  # $work, $server_pid, $port; cleaned up on exit
 
 # The allow-list: the vehicles of the injection runs (one each), with a comment and a blank line.
 {

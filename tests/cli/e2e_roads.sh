@@ -12,15 +12,7 @@ data=$2
 nav=$data/rtklib-static-2005/brdc1820.10n
 osm=$data/osm-london-st-georges/st_georges_cycletrack.osm
 domain=63
-work=$(mktemp -d)
-server_pid=""
-cleanup() {
-  if [ -n "$server_pid" ]; then stop_bounded "$server_pid" || true; fi
-  fastdds shm clean > /dev/null 2>&1 || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-port=$(free_port)
+server_test_scratch  # $work, $server_pid, $port; cleaned up on exit
 
 "$bin/urbantoll" sim --city "$osm" --systems G --nav "$nav" --duration 60 --vehicles 2 --seed 3 \
   --out "$work/sim" --quiet

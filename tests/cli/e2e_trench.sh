@@ -9,15 +9,7 @@ bin=$1
 data=$2
 nav=$data/rtklib-static-2005/brdc1820.10n
 domain=57
-work=$(mktemp -d)
-server_pid=""
-cleanup() {
-  if [ -n "$server_pid" ]; then stop_bounded "$server_pid" || true; fi
-  fastdds shm clean > /dev/null 2>&1 || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-port=$(free_port)
+server_test_scratch  # $work, $server_pid, $port; cleaned up on exit
 
 "$bin/urbantoll" sim --scene canyon:20,30,1200 --nav "$nav" --systems G --duration 120 --seed 11 \
   --out "$work/sim" --quiet

@@ -9,6 +9,20 @@ free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",
 # Stop a server process with SIGTERM and wait for it, bounded.
 # stop_bounded PID [SECONDS]: returns the server's exit status, or 124 after SIGKILL when it did not
 # exit within SECONDS (default 20) of SIGTERM.
+# A scratch directory ($work), the server's pid ($server_pid: the caller sets it once it starts
+# one) and a free metrics port ($port); on exit the server is stopped, Fast DDS's shared memory
+# cleaned and $work removed.
+server_test_scratch() {
+  work=$(mktemp -d)
+  server_pid=""
+  trap server_test_cleanup EXIT
+  port=$(free_port)
+}
+server_test_cleanup() {
+  if [ -n "$server_pid" ]; then stop_bounded "$server_pid" || true; fi
+  fastdds shm clean > /dev/null 2>&1 || true
+  rm -rf "$work"
+}
 stop_bounded() {
   local pid=$1 limit=${2:-20} waited=0
   kill -TERM "$pid" 2> /dev/null || return 0

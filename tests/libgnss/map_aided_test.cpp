@@ -141,18 +141,17 @@ const test::Sky& sky() {
   return s;
 }
 
-/// Ranges from the ENU point `truth` to the first `n` satellites of sky(), plus noise of `sigma_m`.
-MeasurementSet ranges(const Eigen::Vector3d& truth, int n, double sigma_m = 0.0, unsigned seed = 1) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
+/// Ranges from the ENU point `truth` to the satellites of `sats`, each plus its `noise_m`.
+MeasurementSet ranges_from(const test::Sky& sats, const Eigen::Vector3d& truth,
+                           const std::vector<double>& noise_m) {
   MeasurementSet ms;
   const Eigen::Vector3d p = ecef_of(truth);
-  for (int i = 0; i < n; ++i) {
-    const test::SatSpec& s = sky()[i];
+  for (std::size_t i = 0; i < sats.size(); ++i) {
+    const test::SatSpec& s = sats[i];
     Measurement m;
     m.sat = SatId{s.sys, static_cast<std::uint8_t>(s.prn)};
     m.sat_position_m = test::satellite_at(hong_kong(), s.az_deg, s.el_deg);
-    m.range_m = (m.sat_position_m - p).norm() + kClock_m + sigma_m * noise(rng);
+    m.range_m = (m.sat_position_m - p).norm() + kClock_m + noise_m[i];
     m.carrier_freq_hz = kFreqL1_hz;
     m.cn0_dbhz = 45.0;
     m.sat_in_reception_frame = true;
@@ -160,6 +159,15 @@ MeasurementSet ranges(const Eigen::Vector3d& truth, int n, double sigma_m = 0.0,
     ms.push_back(m);
   }
   return ms;
+}
+
+/// Ranges to the first `n` satellites of sky(), plus Gaussian noise of `sigma_m`.
+MeasurementSet ranges(const Eigen::Vector3d& truth, int n, double sigma_m = 0.0, unsigned seed = 1) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<double> noise_m(static_cast<std::size_t>(n));
+  for (double& e : noise_m) e = sigma_m * noise(rng);
+  return ranges_from(test::Sky(sky().begin(), sky().begin() + n), truth, noise_m);
 }
 
 WlsOptions plain_wls() {
@@ -239,18 +247,7 @@ TEST(MapAided, APredictionSteadiesThreeSatellitesAlongOneAxis) {
   const test::Sky along_road = {
       {GnssSystem::Gps, 1, 0, 30}, {GnssSystem::Gps, 2, 0, 45}, {GnssSystem::Gps, 3, 0, 60}};
   const Eigen::Vector3d truth(1.75, 60.0, 1.5);
-  MeasurementSet ms;
-  const double noise[] = {2.0, -2.0, 1.5};
-  for (int i = 0; i < 3; ++i) {
-    Measurement m;
-    m.sat = SatId{GnssSystem::Gps, static_cast<std::uint8_t>(i + 1)};
-    m.sat_position_m = test::satellite_at(hong_kong(), along_road[i].az_deg, along_road[i].el_deg);
-    m.range_m = (m.sat_position_m - ecef_of(truth)).norm() + kClock_m + noise[i];
-    m.carrier_freq_hz = kFreqL1_hz;
-    m.sat_in_reception_frame = true;
-    m.atmosphere_corrected = true;
-    ms.push_back(m);
-  }
+  const MeasurementSet ms = ranges_from(along_road, truth, {2.0, -2.0, 1.5});
   const RoadCase s(ms, road({0, 0}, {0, 150}));
   const RoadSolution free = solve_unknown_elimination(s.obs, s.plane, s.frame, 1.75, {0, 0, 0});
   const RoadPrior prior{s.frame.enu(ecef_of(truth + Eigen::Vector3d(0.0, 1.0, -1.0))), 1.5, 4.0};
