@@ -52,11 +52,11 @@ void EpochSubscriber::count_dds_rejections() {
 }
 
 void EpochSubscriber::await_discovery(const WriterKey& writer) {
-  if (!writers_ || writers_->alive(writer) || awaited_.count(writer)) return;
+  if (!writers_ || writers_->known(writer) || awaited_.count(writer)) return;
   if (awaited_.size() >= 4096) awaited_.clear();
   awaited_.insert(writer);
   const auto deadline = std::chrono::steady_clock::now() + kDiscoveryWait;
-  while (!writers_->alive(writer) && std::chrono::steady_clock::now() < deadline)
+  while (!writers_->known(writer) && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 

@@ -214,6 +214,54 @@ TEST_F(EpochProcessorTest, SecuredWriterWithoutPartitionsIsRefused) {
   EXPECT_EQ(rig.send(drive_sample("veh-a", 1, 0), writer(2)), EpochRejection::None);
 }
 
+// A replay that exits at once leaves discovery while its epochs still wait in the shard queue
+// (cli.e2e_security: 19 of 20 refused writer_mismatch under load): the departed writer's
+// partitions judge them for kDepartedGrace, but it no longer binds a vehicle unsecured.
+TEST_F(EpochProcessorTest, DepartedWritersEpochsStillInTheQueueAreJudgedByItsPartitions) {
+  rig.ctx.secure = true;
+  rig.writers.record(writer(1), {"veh-a"});
+  ASSERT_EQ(rig.send(drive_sample("veh-a", 1, 0), writer(1)), EpochRejection::None);
+  const auto left = server::WriterDirectory::Clock::now();
+  rig.writers.remove(writer(1), left);
+  EXPECT_FALSE(rig.writers.alive(writer(1)));
+  EXPECT_EQ(rig.writers.size(), 0u);
+  EXPECT_EQ(rig.send(drive_sample("veh-a", 2, 1), writer(1)), EpochRejection::None);
+  EXPECT_EQ(rig.send(drive_sample("veh-b", 1, 0), writer(1)), EpochRejection::WriterMismatch);
+  const auto later = left + server::kDepartedGrace + std::chrono::seconds(1);
+  EXPECT_EQ(rig.writers.names(writer(1), "veh-a", later), server::WriterDirectory::Partitions::Unknown);
+  EXPECT_FALSE(rig.writers.known(writer(1), later));
+  // The same writer back in discovery is live again.
+  rig.writers.record(writer(1), {"veh-a"});
+  EXPECT_TRUE(rig.writers.alive(writer(1)));
+  EXPECT_EQ(rig.writers.size(), 1u);
+}
+
+TEST(WriterDirectory, DepartedWritersAreForgottenAfterTheGraceOrBeyondTheCap) {
+  server::WriterDirectory d{"t"};
+  const auto t0 = server::WriterDirectory::Clock::now();
+  for (std::size_t i = 0; i < server::kMaxDeparted + 2; ++i) {
+    server::WriterKey k{};
+    k[0] = static_cast<std::uint8_t>(i & 0xff);
+    k[1] = static_cast<std::uint8_t>(i >> 8);
+    d.record(k, {"v"});
+    d.remove(k, t0 + std::chrono::milliseconds(i));
+  }
+  server::WriterKey first{};
+  EXPECT_FALSE(d.known(first, t0 + std::chrono::seconds(1))) << "the oldest beyond the cap is forgotten";
+  server::WriterKey last{};
+  last[0] = static_cast<std::uint8_t>((server::kMaxDeparted + 1) & 0xff);
+  last[1] = static_cast<std::uint8_t>((server::kMaxDeparted + 1) >> 8);
+  EXPECT_TRUE(d.known(last, t0 + std::chrono::seconds(1)));
+  EXPECT_EQ(d.size(), 0u);
+  // One more departure past the grace sweeps them all.
+  server::WriterKey late{};
+  late[2] = 1;
+  d.record(late, {});
+  d.remove(late, t0 + server::kDepartedGrace + std::chrono::seconds(10));
+  EXPECT_FALSE(d.known(last, t0 + server::kDepartedGrace + std::chrono::seconds(10)));
+  EXPECT_TRUE(d.known(late, t0 + server::kDepartedGrace + std::chrono::seconds(10)));
+}
+
 TEST_F(EpochProcessorTest, UnsecuredWriterWithoutPartitionsSpeaksForAnUnboundVehicle) {
   rig.writers.record(writer(1), {});
   rig.writers.record(writer(2), {""});  // the default partition named explicitly: no partition
