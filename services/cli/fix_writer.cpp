@@ -22,7 +22,8 @@ void FixWriter::Closer::operator()(std::FILE* f) const {
   if (f && f != stdout) std::fclose(f);
 }
 
-FixWriter::FixWriter(const std::string& path) : path_(path) {
+FixWriter::FixWriter(const std::string& path, bool vehicle_column)
+    : vehicle_column_(vehicle_column), path_(path) {
   if (path == "-") {
     file_.reset(stdout);
     is_stdout_ = true;
@@ -38,7 +39,7 @@ FixWriter::FixWriter(const std::string& path) : path_(path) {
   if (geojson_)
     std::fputs("{\"type\":\"FeatureCollection\",\"features\":[\n", file_.get());
   else
-    std::fprintf(file_.get(), "%s\n", fix_csv_header());
+    std::fprintf(file_.get(), "%s%s\n", fix_csv_header(), vehicle_column_ ? ",vehicle" : "");
 }
 
 FixWriter::~FixWriter() {
@@ -92,7 +93,7 @@ class Line {
 
 }  // namespace
 
-void FixWriter::write(const gnss::Fix& f) {
+void FixWriter::write(const gnss::Fix& f, std::string_view vehicle) {
   std::FILE* out = file_.get();
   const bool pos = f.has_position();
   const bool checked = f.status == gnss::FixStatus::Valid || f.status == gnss::FixStatus::Excluded;
@@ -123,7 +124,10 @@ void FixWriter::write(const gnss::Fix& f) {
       std::fprintf(out, ",\"segment\":\"%.*s\",\"along_m\":%.2f,\"lateral_m\":%.2f",
                    static_cast<int>(seg.size()), seg.data(), f.road.along_m, f.road.lateral_m);
     }
-    std::fprintf(out, ",\"excluded\":\"%s\"}}", excluded.c_str());
+    std::fprintf(out, ",\"excluded\":\"%s\"", excluded.c_str());
+    if (vehicle_column_)
+      std::fprintf(out, ",\"vehicle\":\"%.*s\"", static_cast<int>(vehicle.size()), vehicle.data());
+    std::fputs("}}", out);
     first_ = false;
     return;
   }
@@ -197,6 +201,7 @@ void FixWriter::write(const gnss::Fix& f) {
   } else {
     l.empty(4);
   }
+  if (vehicle_column_) l.text(vehicle);
   l.flush_to(out);
 }
 

@@ -15,8 +15,9 @@ namespace urbantoll::cli {
 
 class FixWriter {
  public:
-  /// path "-" = CSV on stdout; *.geojson / *.json = GeoJSON; anything else = CSV.
-  explicit FixWriter(const std::string& path);
+  /// path "-" = CSV on stdout; *.geojson / *.json = GeoJSON; anything else = CSV. vehicle_column:
+  /// several vehicles in one file (solve on a folder): a trailing `vehicle` column / property.
+  explicit FixWriter(const std::string& path, bool vehicle_column = false);
   ~FixWriter();
   FixWriter(const FixWriter&) = delete;
   FixWriter& operator=(const FixWriter&) = delete;
@@ -25,7 +26,7 @@ class FixWriter {
   using SegmentNames = std::function<std::string_view(std::uint32_t key)>;
   void set_segment_names(SegmentNames names) { segment_names_ = std::move(names); }
 
-  void write(const gnss::Fix& fix);
+  void write(const gnss::Fix& fix, std::string_view vehicle = {});
   /// Completes the file (GeoJSON closing brackets) and reports write errors as exceptions.
   void close();
 
@@ -34,6 +35,7 @@ class FixWriter {
     void operator()(std::FILE* f) const;
   };
   std::unique_ptr<std::FILE, Closer> file_;
+  bool vehicle_column_ = false;
   bool geojson_ = false;
   bool first_ = true;
   bool closed_ = false;

@@ -1,7 +1,9 @@
 // `urbantoll solve`: positions every epoch of a RINEX or smartLoc observation file.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "common/dds_convert.hpp"
 #include "common/positioning_settings.hpp"
 #include "common/revised_fixes.hpp"
 #include "common/road_map.hpp"
@@ -34,6 +37,7 @@ struct SolveArgs {
   std::string nav;
   std::string format = "rinex";
   std::string out = "-";
+  bool out_given = false;  // a folder --obs writes fixes only when --out is given
   bool quiet = false;
   std::string residuals;                     // per-satellite CSV, empty = none
   std::string sat_subset;                    // hidden: along:N | across:N (evaluation)
@@ -91,57 +95,80 @@ class ResidualWriter {
 
 using service::split_commas;
 
-int run_solve(const SolveArgs& a) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const gnss::PipelineOptions options = service::to_pipeline_options(a.positioning);
-  const bool smartloc = a.format == "smartloc";
-  if (!smartloc && a.format != "rinex") throw std::invalid_argument("--format must be rinex or smartloc");
+/// One observation file to solve: a single vehicle (its id from the file name when a folder was
+/// given).
+struct SolveInput {
+  std::string obs;
+  std::string vehicle;
+};
 
-  gnss::PositioningPipeline pipeline(options);  // throws on invalid options, before any file is read
-  gnss::NavStore nav;
-  if (!smartloc) {
-    if (a.nav.empty()) throw std::invalid_argument("--nav is required for RINEX input");
-    for (const auto& f : split_commas(a.nav)) gnss::read_rinex_nav(f, nav);
-    nav.finalize();
+/// `--obs` names one file, or a folder whose observation files (*.obs, RINEX *.??o, *.rnx, as the
+/// simulator writes them) are one vehicle each, named by the file's stem (a valid vehicle id).
+std::vector<SolveInput> solve_inputs(const std::string& obs) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(obs)) return {{obs, fs::path(obs).stem().string()}};
+  std::vector<SolveInput> inputs;
+  for (const auto& entry : fs::directory_iterator(obs)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string ext = entry.path().extension().string();
+    const bool rinex2 = ext.size() == 4 && (ext[3] == 'o' || ext[3] == 'O');
+    if (ext != ".obs" && ext != ".rnx" && !rinex2) continue;
+    const std::string vehicle = entry.path().stem().string();
+    if (!service::valid_vehicle_id(vehicle))
+      throw std::invalid_argument("--obs " + entry.path().string() +
+                                  ": the file name is not a vehicle id (1-32 of A-Z a-z 0-9 . _ -)");
+    inputs.push_back({entry.path().string(), vehicle});
   }
-  std::shared_ptr<const trench::SectionIndex> sections;
-  if (!a.positioning.trench.empty()) {
-    std::string summary;
-    sections = service::load_trench_sections(a.positioning.trench, &summary);
-    if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
-  }
-  std::unique_ptr<map::RoadNetwork> roads;
-  if (!a.positioning.roads.empty()) {
-    std::string summary;
-    roads = service::load_road_network(a.positioning.roads, sections, &summary);
-    if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
-  }
-  const gnss::SolveContext context{smartloc ? nullptr : &nav, sections.get(), roads.get()};
-  FixWriter writer(a.out);
-  if (roads)
-    writer.set_segment_names(
-        [&roads](std::uint32_t key) -> std::string_view { return roads->segment(key).id; });
-  ResidualWriter residuals(a.residuals);
-  const std::uint64_t total = std::filesystem::file_size(a.obs);
-  ProgressBar bar("solve", total);
+  if (inputs.empty())
+    throw std::invalid_argument("--obs " + obs + ": no observation file (*.obs, *.rnx, *.??o)");
+  std::sort(inputs.begin(), inputs.end(), [](const auto& x, const auto& y) { return x.vehicle < y.vehicle; });
+  return inputs;
+}
+
+/// What solving one file counted, summed over a folder for the summary.
+struct SolveTally {
   std::map<gnss::FixStatus, long> by_status;
   std::map<gnss::RoadState, long> by_road;
   std::map<gnss::FixReason, long> no_fix_by_reason;
   long epochs = 0;
+  int observations = 0, no_ephemeris = 0, bad_range = 0;
+  long duplicates = 0, out_of_order = 0;
+};
+
+/// What every file of a run shares: options, ephemerides, the map and its sections.
+struct SolveShared {
+  SolveShared(const SolveArgs& a, gnss::PipelineOptions o) : args(a), options(std::move(o)) {}
+  const SolveArgs& args;
+  gnss::PipelineOptions options;
+  bool smartloc = false;
+  gnss::NavStore nav;
+  std::shared_ptr<const trench::SectionIndex> sections;
+  std::unique_ptr<map::RoadNetwork> roads;
+};
+
+/// Called with each final fix (after the decoder's revision), in time order per vehicle.
+using FinalFix = std::function<void(const SolveInput&, const gnss::Fix&)>;
+
+void solve_file(const SolveShared& sh, const SolveInput& in, FixWriter* writer, ResidualWriter& residuals,
+                ProgressBar& bar, std::uint64_t bytes_before, SolveTally& tally, const FinalFix& final_fix) {
+  const SolveArgs& a = sh.args;
+  gnss::PositioningPipeline pipeline(sh.options);
+  const gnss::SolveContext context{sh.smartloc ? nullptr : &sh.nav, sh.sections.get(), sh.roads.get()};
   gnss::ObsEpoch epoch;
   // Map-aided fixes wait for the decoder's revision (its lag) before they are written.
   struct NoTag {};
-  service::RevisedFixes<NoTag> held(service::road_lag_epochs(options, roads != nullptr));
+  service::RevisedFixes<NoTag> held(service::road_lag_epochs(sh.options, sh.roads != nullptr));
   auto write = [&](const gnss::Fix& f, NoTag&) {
-    writer.write(f);
+    if (writer) writer->write(f, in.vehicle);
     residuals.write(f);
+    if (final_fix) final_fix(in, f);
   };
   // Hidden evaluation aid: only N satellites along / across the road (sat_subset.hpp).
   std::unique_ptr<SatelliteSubset> subset;
   if (!a.sat_subset.empty()) subset = std::make_unique<SatelliteSubset>(a.sat_subset);
   auto solve_subset = [&](const gnss::ObsEpoch& ep) {
     gnss::MeasurementSet ms;
-    gnss::build_measurements(ep, smartloc ? nullptr : &nav, options.build, ms, nullptr);
+    gnss::build_measurements(ep, sh.smartloc ? nullptr : &sh.nav, sh.options.build, ms, nullptr);
     subset->select(ms);
     gnss::Fix f = pipeline.solve_measurements(
         ms, ep.time, ep.gps_time_valid ? gnss::day_of_year(ep.time) : 180.0, context);
@@ -152,52 +179,105 @@ int run_solve(const SolveArgs& a) {
   auto handle = [&](std::uint64_t bytes) {
     gnss::Fix fix = subset ? solve_subset(epoch) : pipeline.solve(epoch, context);
     if (subset) subset->observe(fix);
-    ++by_status[fix.status];
-    ++by_road[fix.road.state];
-    if (fix.status == gnss::FixStatus::None) ++no_fix_by_reason[fix.reason];
-    ++epochs;
+    ++tally.by_status[fix.status];
+    ++tally.by_road[fix.road.state];
+    if (fix.status == gnss::FixStatus::None) ++tally.no_fix_by_reason[fix.reason];
+    ++tally.epochs;
     held.push(std::move(fix), NoTag{}, write);
-    bar.update(bytes);
+    bar.update(bytes_before + bytes);
   };
-  if (smartloc) {
-    gnss::SmartLocReader reader(a.obs);
+  if (sh.smartloc) {
+    gnss::SmartLocReader reader(in.obs);
     while (reader.next(epoch)) handle(reader.bytes_read());
   } else {
     gnss::RinexObsOptions ro;
-    ro.system_mask = options.build.system_mask;
-    gnss::RinexObsReader reader(a.obs, ro);
+    ro.system_mask = sh.options.build.system_mask;
+    gnss::RinexObsReader reader(in.obs, ro);
     while (reader.next(epoch)) handle(reader.bytes_read());
   }
   held.flush(write);
+  const auto& c = pipeline.build_counters();
+  tally.observations += c.input;
+  tally.no_ephemeris += c.no_ephemeris;
+  tally.bad_range += c.bad_range;
+  tally.duplicates += pipeline.duplicate_epochs();
+  tally.out_of_order += pipeline.out_of_order_epochs();
+}
+
+void print_summary(const SolveTally& t, std::size_t files, double dt, bool roads) {
+  std::fprintf(stderr, "solve: %ld epochs", t.epochs);
+  if (files > 1) std::fprintf(stderr, " of %zu vehicles", files);
+  std::fprintf(stderr, " in %.3f s (%.0f epochs/s); fixes:", dt, static_cast<double>(t.epochs) / dt);
+  for (const auto& [s, n] : t.by_status) std::fprintf(stderr, " %s=%ld", gnss::to_string(s), n);
+  std::fprintf(stderr,
+               "; observations %d, no ephemeris %d, bad range %d; epochs rejected: duplicate %ld, out of "
+               "order %ld\n",
+               t.observations, t.no_ephemeris, t.bad_range, t.duplicates, t.out_of_order);
+  if (roads) {
+    std::fputs("solve: map-aided epochs:", stderr);
+    for (const auto& [s, n] : t.by_road) std::fprintf(stderr, " %s=%ld", gnss::to_string(s), n);
+    std::fputc('\n', stderr);
+  }
+  if (!t.no_fix_by_reason.empty()) {
+    std::fputs("solve: epochs without a position:", stderr);
+    const char* sep = " ";
+    for (const auto& [r, n] : t.no_fix_by_reason) {
+      std::fprintf(stderr, "%s%s %ld", sep, gnss::to_string(r), n);
+      sep = ", ";
+    }
+    std::fputc('\n', stderr);
+  }
+}
+
+int run_solve(const SolveArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SolveShared sh(a, service::to_pipeline_options(a.positioning));
+  sh.smartloc = a.format == "smartloc";
+  if (!sh.smartloc && a.format != "rinex") throw std::invalid_argument("--format must be rinex or smartloc");
+  { gnss::PositioningPipeline check(sh.options); }  // throws on invalid options, before any file is read
+  const bool folder = std::filesystem::is_directory(a.obs);
+  const std::vector<SolveInput> inputs = solve_inputs(a.obs);
+  if (folder && !a.residuals.empty())
+    throw std::invalid_argument("--residuals takes one observation file, not a folder");
+  if (!sh.smartloc) {
+    if (a.nav.empty()) throw std::invalid_argument("--nav is required for RINEX input");
+    for (const auto& f : split_commas(a.nav)) gnss::read_rinex_nav(f, sh.nav);
+    sh.nav.finalize();
+  }
+  if (!a.positioning.trench.empty()) {
+    std::string summary;
+    sh.sections = service::load_trench_sections(a.positioning.trench, &summary);
+    if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
+  }
+  if (!a.positioning.roads.empty()) {
+    std::string summary;
+    sh.roads = service::load_road_network(a.positioning.roads, sh.sections, &summary);
+    if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
+  }
+  // A folder's vehicles share one fixes file, with a trailing vehicle column; without --out, a
+  // folder writes no fixes (its charges are the output).
+  std::unique_ptr<FixWriter> writer;
+  if (!folder || a.out_given) {
+    writer = std::make_unique<FixWriter>(a.out, folder);
+    if (sh.roads)
+      writer->set_segment_names(
+          [&sh](std::uint32_t key) -> std::string_view { return sh.roads->segment(key).id; });
+  }
+  ResidualWriter residuals(a.residuals);
+  std::uint64_t total = 0;
+  for (const auto& in : inputs) total += std::filesystem::file_size(in.obs);
+  ProgressBar bar("solve", total);
+  SolveTally tally;
+  std::uint64_t done = 0;
+  for (const auto& in : inputs) {
+    solve_file(sh, in, writer.get(), residuals, bar, done, tally, {});
+    done += std::filesystem::file_size(in.obs);
+  }
   bar.finish();
-  writer.close();
+  if (writer) writer->close();
   residuals.close();
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!a.quiet) {
-    std::fprintf(stderr, "solve: %ld epochs in %.3f s (%.0f epochs/s); fixes:", epochs, dt,
-                 static_cast<double>(epochs) / dt);
-    for (const auto& [s, n] : by_status) std::fprintf(stderr, " %s=%ld", gnss::to_string(s), n);
-    const auto& c = pipeline.build_counters();
-    std::fprintf(stderr,
-                 "; observations %d, no ephemeris %d, bad range %d; epochs rejected: duplicate %ld, out of "
-                 "order %ld\n",
-                 c.input, c.no_ephemeris, c.bad_range, pipeline.duplicate_epochs(),
-                 pipeline.out_of_order_epochs());
-    if (roads) {
-      std::fputs("solve: map-aided epochs:", stderr);
-      for (const auto& [s, n] : by_road) std::fprintf(stderr, " %s=%ld", gnss::to_string(s), n);
-      std::fputc('\n', stderr);
-    }
-    if (!no_fix_by_reason.empty()) {
-      std::fputs("solve: epochs without a position:", stderr);
-      const char* sep = " ";
-      for (const auto& [r, n] : no_fix_by_reason) {
-        std::fprintf(stderr, "%s%s %ld", sep, gnss::to_string(r), n);
-        sep = ", ";
-      }
-      std::fputc('\n', stderr);
-    }
-  }
+  if (!a.quiet) print_summary(tally, inputs.size(), dt, sh.roads != nullptr);
   return 0;
 }
 
@@ -206,12 +286,16 @@ int run_solve(const SolveArgs& a) {
 std::function<int()> add_solve_command(CLI::App& app) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* s = app.add_subcommand("solve", "Position every epoch of an observation file");
-  s->add_option("--obs", args->obs, "Observation file (RINEX 2.10-3.05, or smartLoc text)")
+  s->add_option("--obs", args->obs,
+                "Observation file (RINEX 2.10-3.05, or smartLoc text), or a folder of one RINEX file per "
+                "vehicle named by its id (as `sim` writes them)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   s->add_option("--nav", args->nav, "Navigation file(s), comma-separated (RINEX 2/3; not for smartLoc)");
   s->add_option("--format", args->format, "Input format: rinex | smartloc")->capture_default_str();
-  s->add_option("--out", args->out, "Output: fixes.csv, fixes.geojson, or - for CSV on stdout")
+  s->add_option("--out", args->out,
+                "Output: fixes.csv, fixes.geojson, or - for CSV on stdout; with a folder --obs, one file for "
+                "every vehicle, with a trailing vehicle column (no fixes written without --out)")
       ->capture_default_str();
   const auto positioning = service::positioning_options<SolveArgs>(
       [](SolveArgs& a) -> service::PositioningSettings& { return a.positioning; });
@@ -220,7 +304,10 @@ std::function<int()> add_solve_command(CLI::App& app) {
   s->add_flag("--quiet", args->quiet, "No summary on stderr");
   // Evaluation only (docs/results/map-matching.md, the paper's Figs. 3-4); not part of the contract.
   s->add_option("--sat-subset", args->sat_subset, "along:N | across:N satellites per epoch")->group("");
-  return [args] { return run_solve(*args); };
+  return [args, s] {
+    args->out_given = s->count("--out") > 0;
+    return run_solve(*args);
+  };
 }
 
 }  // namespace urbantoll::cli
