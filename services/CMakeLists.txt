@@ -16,7 +16,8 @@ add_library(urbantoll::sim ALIAS sim)
 # CSV of `solve` (also written by replay), server (everything `serve` runs but its command line)
 # and replay (likewise).
 add_library(service_common STATIC common/dds_convert.cpp common/dds_security.cpp common/positioning_settings.cpp
-  common/trench_sections.cpp common/road_map.cpp)
+  common/trench_sections.cpp common/road_map.cpp
+  common/charging_settings.cpp common/charge_fix_convert.cpp)
 target_include_directories(service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(service_common PUBLIC urbantoll::gnss urbantoll::tolling urbantoll::proto CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE urbantoll_warnings)

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
@@ -13,6 +14,10 @@
 
 #include "commands.hpp"
 #include "common/dds_convert.hpp"
+#include "common/charge_fix_convert.hpp"
+#include "common/charges_csv.hpp"
+#include "common/charging_settings.hpp"
+#include "tolling/charging/charger.hpp"
 #include "common/positioning_settings.hpp"
 #include "common/revised_fixes.hpp"
 #include "common/road_map.hpp"
@@ -42,6 +47,8 @@ struct SolveArgs {
   std::string residuals;                     // per-satellite CSV, empty = none
   std::string sat_subset;                    // hidden: along:N | across:N (evaluation)
   service::PositioningSettings positioning;  // the options `serve` shares (common/positioning_settings)
+  service::ChargingSettings charging;        // likewise (common/charging_settings)
+  std::string charges;                       // charges.csv, empty = none
 };
 
 /// What the Urban Trench did with a satellite.
@@ -143,7 +150,49 @@ struct SolveShared {
   bool smartloc = false;
   gnss::NavStore nav;
   std::shared_ptr<const trench::SectionIndex> sections;
-  std::unique_ptr<map::RoadNetwork> roads;
+  std::shared_ptr<const map::RoadNetwork> roads;
+};
+
+/// The charges of a run (--zones, --tariffs, --charges): every vehicle's final fixes, in time
+/// order, through the same charging as `serve`; charges.csv at the end.
+class SolveCharges {
+ public:
+  SolveCharges(std::shared_ptr<const charging::ChargingContext> context, std::string path)
+      : charger_(std::move(context)), path_(std::move(path)) {}
+  void add(const std::string& vehicle, const gnss::Fix& fix) {
+    charger_.add(vehicle, service::to_charge_fix(fix), out_);
+  }
+  /// End of a vehicle's data: its open trip closes.
+  void end_of_vehicle() { charger_.close_all(out_); }
+  void write() const {
+    std::ofstream f(path_);
+    if (!f) throw std::runtime_error("cannot write " + path_);
+    service::write_charges_csv(f, out_.records);
+    f.flush();
+    if (!f) throw std::runtime_error("write error on " + path_);
+  }
+  void print_summary() const {
+    const auto& c = charger_.counters();
+    std::int64_t minor = 0;
+    double metres = 0.0;
+    for (const auto& r : out_.records) {
+      metres += r.distance_m;
+      if (r.status != charging::ChargeStatus::Held) minor += r.amount_minor;
+    }
+    std::fprintf(stderr,
+                 "solve: charges: %zu records, %.1f m charged, %lld minor units billed; trips %llu, gaps %llu; "
+                 "fixes used %llu, unmatched %llu, rejected duplicate %llu, out of order %llu -> %s\n",
+                 out_.records.size(), metres, static_cast<long long>(minor),
+                 static_cast<unsigned long long>(c.trips), static_cast<unsigned long long>(c.gaps),
+                 static_cast<unsigned long long>(c.fixes_used), static_cast<unsigned long long>(c.fixes_unmatched),
+                 static_cast<unsigned long long>(c.rejected_duplicate),
+                 static_cast<unsigned long long>(c.rejected_out_of_order), path_.c_str());
+  }
+
+ private:
+  charging::Charger charger_;
+  charging::ChargeOutput out_;
+  std::string path_;
 };
 
 /// Called with each final fix (after the decoder's revision), in time order per vehicle.
@@ -264,20 +313,32 @@ int run_solve(const SolveArgs& a) {
           [&sh](std::uint32_t key) -> std::string_view { return sh.roads->segment(key).id; });
   }
   ResidualWriter residuals(a.residuals);
+  std::unique_ptr<SolveCharges> charges;
+  if (a.charging.enabled() || !a.charges.empty()) {
+    if (a.charges.empty()) throw std::invalid_argument("--zones and --tariffs need --charges FILE");
+    std::string summary;
+    charges = std::make_unique<SolveCharges>(service::load_charging(a.charging, sh.roads, &summary), a.charges);
+    if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
+  }
+  FinalFix final_fix;
+  if (charges) final_fix = [&charges](const SolveInput& in, const gnss::Fix& f) { charges->add(in.vehicle, f); };
   std::uint64_t total = 0;
   for (const auto& in : inputs) total += std::filesystem::file_size(in.obs);
   ProgressBar bar("solve", total);
   SolveTally tally;
   std::uint64_t done = 0;
   for (const auto& in : inputs) {
-    solve_file(sh, in, writer.get(), residuals, bar, done, tally, {});
+    solve_file(sh, in, writer.get(), residuals, bar, done, tally, final_fix);
+    if (charges) charges->end_of_vehicle();
     done += std::filesystem::file_size(in.obs);
   }
   bar.finish();
   if (writer) writer->close();
   residuals.close();
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (charges) charges->write();
   if (!a.quiet) print_summary(tally, inputs.size(), dt, sh.roads != nullptr);
+  if (charges && !a.quiet) charges->print_summary();
   return 0;
 }
 
@@ -300,6 +361,11 @@ std::function<int()> add_solve_command(CLI::App& app) {
   const auto positioning = service::positioning_options<SolveArgs>(
       [](SolveArgs& a) -> service::PositioningSettings& { return a.positioning; });
   for (const auto& o : positioning) o.add_flag(*s, *args);
+  const auto charging = service::charging_options<SolveArgs>(
+      [](SolveArgs& a) -> service::ChargingSettings& { return a.charging; });
+  for (const auto& o : charging) o.add_flag(*s, *args);
+  s->add_option("--charges", args->charges,
+                "With --zones and --tariffs: write the charges here (CSV, the columns of `audit charges`)");
   s->add_option("--residuals", args->residuals, "Also write per-satellite residuals (CSV) to this file");
   s->add_flag("--quiet", args->quiet, "No summary on stderr");
   // Evaluation only (docs/results/map-matching.md, the paper's Figs. 3-4); not part of the contract.

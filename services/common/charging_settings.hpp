@@ -1,0 +1,75 @@
+// The charging options a user sets, by name, the same for `solve` and `serve` (flags, and the
+// server's JSON file), and the charging context they load (zones, tariff, road network).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/option_table.hpp"
+#include "tolling/charging/charging_context.hpp"
+#include "tolling/charging/charging_options.hpp"
+
+namespace urbantoll::service {
+
+struct ChargingSettings {
+  std::string zones;    // zones file (GeoJSON, Berlin LEZ JSON); empty = no charging
+  std::string tariffs;  // tariff JSON (docs/tolling.md)
+  double trip_silence_s = charging::ChargingOptions{}.trip_silence_s;
+  double bridge_max_s = charging::ChargingOptions{}.bridge_max_s;
+  double bridge_max_m = charging::ChargingOptions{}.bridge_max_m;
+  double max_hpl_m = charging::ChargingOptions{}.max_hpl_m;
+  double min_road_margin = charging::ChargingOptions{}.min_road_margin;
+  int min_nsat = charging::ChargingOptions{}.min_nsat;
+  int min_trench_los = charging::ChargingOptions{}.min_trench_los;
+  std::string degraded = charging::to_string(charging::ChargingOptions{}.degraded_policy);
+  std::string bridged = charging::to_string(charging::ChargingOptions{}.bridged_policy);
+  bool enabled() const { return !zones.empty() || !tariffs.empty(); }
+};
+
+/// The options; throws std::invalid_argument for an unknown policy name or, through
+/// ChargingOptions::validate, a value out of range.
+charging::ChargingOptions to_charging_options(const ChargingSettings& s);
+
+/// Loads the zones and the tariff and makes the context over `network`. Throws
+/// std::invalid_argument when only one of zones / tariffs is given or there is no network (charging
+/// follows the matched road path: --roads is required), and the files' own located errors.
+/// `summary` (optional) gets one line for the log: zones, tariff, and tariff zones the zones file
+/// lacks.
+std::shared_ptr<const charging::ChargingContext> load_charging(const ChargingSettings& s,
+                                                               std::shared_ptr<const map::RoadNetwork> network,
+                                                               std::string* summary = nullptr);
+
+template <class Config, class Access>
+std::vector<Option<Config>> charging_options(Access access) {
+  using S = ChargingSettings;
+  auto field = [access](auto member) {
+    return [ access, member ](Config & c) -> auto& { return access(c).*member; };
+  };
+  return {
+      option<Config, std::string>("zones", "Charging zones (GeoJSON polygons, Berlin LEZ JSON); needs --roads",
+                                  field(&S::zones)),
+      option<Config, std::string>("tariffs", "Tariff JSON (docs/tolling.md); with --zones", field(&S::tariffs)),
+      option<Config, double>("trip-silence", "With --zones: a trip closes after this silence [s]",
+                             field(&S::trip_silence_s)),
+      option<Config, double>("bridge-max-s", "With --zones: gaps up to this long [s] are bridged along the network",
+                             field(&S::bridge_max_s)),
+      option<Config, double>("bridge-max-m", "With --zones: gaps up to this network distance [m] are bridged",
+                             field(&S::bridge_max_m)),
+      option<Config, double>("evidence-max-hpl", "With --zones: good evidence needs HPL <= this [m]",
+                             field(&S::max_hpl_m)),
+      option<Config, double>("evidence-min-margin",
+                             "With --zones: good evidence needs a road selection margin >= this (0 = off)",
+                             field(&S::min_road_margin)),
+      option<Config, int>("evidence-min-nsat", "With --zones: good evidence needs this many satellites used",
+                          field(&S::min_nsat)),
+      option<Config, int>("evidence-min-los", "With --zones: good evidence needs this many trench LOS satellites (0 = off)",
+                          field(&S::min_trench_los)),
+      option<Config, std::string>("degraded", "With --zones: degraded metres: charge | lower_bound | hold",
+                                  field(&S::degraded)),
+      option<Config, std::string>("bridged", "With --zones: bridged metres: charge | lower_bound | hold",
+                                  field(&S::bridged)),
+  };
+}
+
+}  // namespace urbantoll::service
