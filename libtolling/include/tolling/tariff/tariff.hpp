@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "tolling/map/city_map.hpp"
 
@@ -35,6 +36,10 @@ class Tariff {
   static Tariff parse(const std::string& json_text, const std::string& source_name);
 
   const std::string& currency() const;
+  /// ISO 4217 minor unit exponent of the currency (2 for GBP: 1 pound = 100 pence).
+  int minor_unit_exponent() const;
+  /// The zone ids the tariff prices, sorted (to check them against a ZoneSet).
+  std::vector<std::string> zone_ids() const;
   /// Rate for zone `zone_id` and `vehicle_class` at `utc_ns` (ns since 1970-01-01 UTC).
   BandAt band_at(std::string_view zone_id, std::string_view vehicle_class, std::int64_t utc_ns) const;
   /// Flat fee on entering the zone at `utc_ns` (0 when none), charged once per local day.
@@ -46,7 +51,7 @@ class Tariff {
   bool exempt(const map::RoadSegment& segment) const;
   /// The tariff's local calendar day of `utc_ns`, "YYYY-MM-DD" (caps and entry fees are per day).
   std::string local_day(std::int64_t utc_ns) const;
-  /// The vehicle class used when a vehicle has none.
+  /// The vehicle class used when a vehicle has none (or one the tariff does not list).
   const std::string& default_vehicle_class() const;
 
   Tariff();

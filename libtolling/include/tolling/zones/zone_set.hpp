@@ -22,8 +22,9 @@ class ZoneError : public std::runtime_error {
 
 /// One zone: an id, a name, and its area as polygons with holes (degrees, lon/lat order as GeoJSON).
 struct Zone {
-  std::string id;  // feature property "id" (else "zone" / "name", else "zone-<index>")
+  std::string id;  // feature property "id" (else "zone" / "name", else "zone-<index>"); see ZoneSet::parse
   std::string name;
+  std::string properties_json;  // the first feature's "properties" as JSON text ("{}" when none)
   using Ring = std::vector<Eigen::Vector2d>;  // closed: first == last, lon/lat degrees
   struct Polygon {
     Ring outer;
@@ -41,15 +42,33 @@ struct ZoneInterval {
 
 class PlanarZones;
 
+/// How a zones file is read.
+struct ZoneLoadOptions {
+  /// When set, every feature of the file forms one zone with this id (e.g. "london-ccz").
+  std::string zone_id;
+  std::string zone_name;  // with zone_id: the zone's name (default: zone_id)
+  std::string validate() const;
+};
+
 class ZoneSet {
  public:
   /// Reads a zones file (format from its content: GeoJSON FeatureCollection / Feature / geometry,
   /// or the Berlin LEZ list of {latitude, longitude} rings). Throws ZoneError with the location.
+  /// Ids: property "id", else "zone", else "name", else the feature's own "id"; features sharing an
+  /// id form one zone. A file where no feature has an id is one zone named after the file's stem
+  /// (lower case, '_' and ' ' -> '-'); a feature without id in a file with ids is "zone-<feature index>".
   static ZoneSet load(const std::string& path);
   static ZoneSet parse(const std::string& text, const std::string& source_name);
-  explicit ZoneSet(std::vector<Zone> zones);  // validates (ZoneError)
+  static ZoneSet load(const std::string& path, const ZoneLoadOptions& options);
+  static ZoneSet parse(const std::string& text, const std::string& source_name,
+                       const ZoneLoadOptions& options);
+  /// Validates (ZoneError): rings closed, >= 4 points, finite, lat/lon in range, GEOS-valid; a
+  /// polygon whose outer ring lies inside another polygon of the same zone becomes its hole.
+  explicit ZoneSet(std::vector<Zone> zones);
 
   const std::vector<Zone>& zones() const { return zones_; }
+  /// Index of the zone with this id, or -1.
+  int find(const std::string& id) const;
   /// The zones projected into `frame` (east/north metres), ready to clip; shareable across threads.
   std::shared_ptr<const PlanarZones> in_frame(const map::LocalFrame& frame) const;
 
