@@ -47,7 +47,7 @@ void run(benchmark::State& state, const std::vector<std::vector<Eigen::Vector2d>
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["stretches_per_clip"] =
-      benchmark::Counter(static_cast<double>(stretches) / state.iterations());
+      benchmark::Counter(static_cast<double>(stretches) / static_cast<double>(state.iterations()));
 }
 
 void BM_ClipInside(benchmark::State& state) { run(state, pieces({0.0, 0.0}, 300.0)); }

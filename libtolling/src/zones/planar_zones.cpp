@@ -23,6 +23,9 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // Stretches closer than this are contiguous: the float noise of GEOS's intersection points and of
 // arc lengths summed along a city-sized polyline (~1e-12 m) is far smaller; real gaps are longer.
 constexpr double kContiguousM = 1e-7;
+// Margin of the box the zone is cut to around a crossing segment: keeps the box's own edges (new
+// vertices) 1 m away from the segment, so they never touch it.
+constexpr double kBoxMarginM = 1.0;
 
 struct Box {
   double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
@@ -188,7 +191,14 @@ class GeosPlanarZones final : public PlanarZones {
         continue;
       }
       if (GEOSPreparedIntersects_r(ctx, prepared, seg.get()) != 1) continue;
-      const auto cut = w.geos.own(GEOSIntersection_r(ctx, w.shapes[z].get(), seg.get()));
+      // The zone cut to a box around the segment first: the overlay then sees a few edges, not
+      // the whole ring (London: 1164 points); inside the box the boundary is unchanged, so the
+      // result is the same.
+      const auto local = w.geos.own(GEOSClipByRect_r(ctx, w.shapes[z].get(), seg_box.min_x - kBoxMarginM,
+                                                     seg_box.min_y - kBoxMarginM, seg_box.max_x + kBoxMarginM,
+                                                     seg_box.max_y + kBoxMarginM));
+      if (!local) throw std::runtime_error("GEOS clip by box failed: " + w.geos.last_message());
+      const auto cut = w.geos.own(GEOSIntersection_r(ctx, local.get(), seg.get()));
       if (!cut) throw std::runtime_error("GEOS intersection failed: " + w.geos.last_message());
       pieces.clear();
       collect_pieces(ctx, cut.get(), polyline[i], polyline[i + 1] - polyline[i], pieces);
