@@ -179,6 +179,26 @@ TEST(ZonesClip, LondonCczMatchesBruteForceOracle) {
   }
 }
 
+TEST(ZonesClip, LondonPiecesAroundBoundaryVerticesMatchOracle) {
+  // Short pieces (as the charging sends them) around every 40th boundary vertex: each crosses or
+  // grazes the boundary, through the cut-to-box overlay.
+  const ZoneSet set = ZoneSet::load(std::string(URBANTOLL_TEST_DATA) + "/zones/london-ccz/london-ccz.json");
+  const urbantoll::map::LocalFrame frame(kLondon);
+  const auto pz = set.in_frame(frame);
+  const Shape shape = shape_in_frame(set.zones()[0], frame);
+  std::mt19937_64 rng(3);
+  int crossing = 0;
+  for (std::size_t v = 0; v < shape[0][0].size(); v += 40) {
+    const Path piece = random_path(rng, shape[0][0][v], 20.0, 4);
+    expect_matches_oracle(*pz, shape, 0, piece, 1e-6);
+    std::vector<ZoneInterval> got;
+    pz->clip(piece, got);
+    const Walk w(piece);
+    crossing += !got.empty() && (got.size() > 1 || got[0].from_m > 0.0 || got[0].to_m < w.cum.back());
+  }
+  EXPECT_GT(crossing, 10);  // the case is exercised (pieces cut by the boundary)
+}
+
 TEST(ZonesClip, SyntheticHolesMatchBruteForceOracle) {
   const ZoneSet set = synthetic();
   const urbantoll::map::LocalFrame frame(kLondon);
