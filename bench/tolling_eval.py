@@ -48,7 +48,7 @@ all its rows for that zone, all trips and evidence classes, the split by evidenc
   entries   truth stretches inside (entries) vs charged stretches (rows merged when contiguous in
             time), matched by time overlap; |start|/|end| time differences of matched stretches
 Zones are the features of the zones file (id: property id, else zone, else name, else
-zone-<index>, as libtolling reads them); --merge-zones compares the union of all features instead.
+as libtolling reads them: a file without ids is one zone named after its stem); --merge-zones compares the union of all features instead.
 """
 import argparse
 import csv
@@ -65,7 +65,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 NAV = "rtklib-static-2005/brdc1820.10n"
 CITY = "osm-london-st-georges/st_georges_cycletrack.osm"
-ZONES = "zones/london-ccz/london_congestionchargezone_ccz.json"
+ZONES = "zones/london-ccz/london-ccz.json"
 TARIFFS = "deploy/examples/london-ccz-tariff.json"  # relative to the repository
 SEEDS = "101,102,103"
 # Elephant and Castle southern arm to Newington Butts, centre line 11-30 m outside the zone
@@ -328,8 +328,17 @@ def load_zones(path, frame, merge=False):
         zones.append(PlanarZone(zone_id(props, i), props.get("name") or props.get("BOUNDARY") or "",
                                 polygons))
     if merge:
-        zones = [PlanarZone("*", "union of all features", [p for z in zones for p in z.polygons])]
-    return zones
+        return [PlanarZone("*", "union of all features", [p for z in zones for p in z.polygons])]
+    # As libtolling reads them (docs/tolling.md, "Zones"): features sharing an id are one zone; a
+    # file none of whose features has an id is one zone named after the file's stem.
+    if all(not any((f.get("properties") or {}).get(k) not in (None, "") for k in ("id", "zone", "name"))
+           for f in feats):
+        stem = os.path.splitext(os.path.basename(path))[0]
+        return [PlanarZone(stem, stem, [p for z in zones for p in z.polygons])]
+    merged = {}
+    for z in zones:
+        merged.setdefault(z.id, (z.name, []))[1].extend(z.polygons)
+    return [PlanarZone(zid, name, polys) for zid, (name, polys) in merged.items()]
 
 
 def ring_relations(zones):
