@@ -49,6 +49,7 @@ struct SegmentGeometry {
 /// One directed edge of the node graph.
 struct Edge {
   std::uint32_t to = 0;
+  std::uint32_t key = 0;  // the segment driven (route_path's pieces)
   double length_m = 0.0;
 };
 
@@ -191,8 +192,9 @@ struct RoadNetwork::Impl {
     for (std::size_t k = 0; k < map.segments.size(); ++k) {
       const RoadSegment& s = map.segments[k];
       if (s.from_node == s.to_node) continue;  // a loop on one node shortens no route
-      out[s.from_node].push_back({s.to_node, geometry[k].length_m});
-      if (!s.oneway) out[s.to_node].push_back({s.from_node, geometry[k].length_m});
+      const auto key = static_cast<std::uint32_t>(k);
+      out[s.from_node].push_back({s.to_node, key, geometry[k].length_m});
+      if (!s.oneway) out[s.to_node].push_back({s.from_node, key, geometry[k].length_m});
     }
     edge_offsets.assign(1, 0);
     for (auto& list : out) {
@@ -375,6 +377,91 @@ struct RoadNetwork::Impl {
     return best;
   }
 
+  /// How route_path reached a node: the node before it and the segment between (none for a source).
+  struct Reached {
+    double dist_m = 0.0;
+    std::uint32_t prev = 0;
+    std::uint32_t key = 0;
+    bool source = true;
+  };
+
+  std::optional<std::vector<PathPiece>> path(const gnss::RoadPosition& from, const gnss::RoadPosition& to,
+                                             double max_m) const {
+    if (from.key >= geometry.size() || to.key >= geometry.size()) return std::nullopt;
+    if (!std::isfinite(from.along_m) || !std::isfinite(to.along_m) || std::isnan(max_m)) return std::nullopt;
+    const double a = std::clamp(from.along_m, 0.0, geometry[from.key].length_m);
+    const double b = std::clamp(to.along_m, 0.0, geometry[to.key].length_m);
+    if (from.key == to.key && (b >= a || !map.segments[from.key].oneway)) {
+      if (std::abs(b - a) > max_m) return std::nullopt;
+      return std::vector<PathPiece>{{from.key, a, b}};
+    }
+    std::array<Port, 2> out{}, in{};
+    const int n_out = exits(from, a, out), n_in = entries(to, b, in);
+    std::unordered_map<std::uint32_t, Reached> reached;
+    const std::optional<std::pair<std::uint32_t, int>> last = search(out, n_out, in, n_in, max_m, reached);
+    if (!last) return std::nullopt;
+    return pieces_of(from.key, a, to.key, b, last->first,
+                     in[last->second].node == map.segments[to.key].from_node, reached);
+  }
+
+  /// Dijkstra with predecessors from the exits; the entry node and index of the best arrival.
+  std::optional<std::pair<std::uint32_t, int>> search(
+      const std::array<Port, 2>& out, int n_out, const std::array<Port, 2>& in, int n_in, double max_m,
+      std::unordered_map<std::uint32_t, Reached>& reached) const {
+    using Item = std::pair<double, std::uint32_t>;
+    std::vector<Item> heap;
+    const auto relax = [&](std::uint32_t n, Reached r) {
+      const auto it = reached.find(n);
+      if (it != reached.end() && !(r.dist_m < it->second.dist_m)) return;
+      reached[n] = r;
+      heap.emplace_back(r.dist_m, n);
+      std::push_heap(heap.begin(), heap.end(), std::greater<>());
+    };
+    for (int i = 0; i < n_out; ++i) relax(out[i].node, {out[i].cost_m, 0, 0, true});
+    const double min_in = n_in == 1 ? in[0].cost_m : std::min(in[0].cost_m, in[1].cost_m);
+    double best = gnss::kUnreachable_m;
+    std::optional<std::pair<std::uint32_t, int>> arrival;
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+      const auto [d, n] = heap.back();
+      heap.pop_back();
+      if (d > reached[n].dist_m) continue;  // a stale entry
+      if (d > max_m || d + min_in >= best) break;
+      for (int j = 0; j < n_in; ++j) {
+        if (in[j].node == n && d + in[j].cost_m < best) {
+          best = d + in[j].cost_m;
+          arrival = std::pair(n, j);
+        }
+      }
+      for (std::uint32_t e = edge_offsets[n]; e < edge_offsets[n + 1]; ++e)
+        relax(edges[e].to, {d + edges[e].length_m, n, edges[e].key, false});
+    }
+    if (!(best <= max_m)) return std::nullopt;
+    return arrival;
+  }
+
+  /// The pieces: out of the start segment, the segments back from the arrival node, into the end.
+  std::vector<PathPiece> pieces_of(std::uint32_t from_key, double a, std::uint32_t to_key, double b,
+                                   std::uint32_t arrival, bool enters_at_from_node,
+                                   const std::unordered_map<std::uint32_t, Reached>& reached) const {
+    std::vector<PathPiece> middle;
+    std::uint32_t n = arrival;
+    for (const Reached* r = &reached.at(n); !r->source; r = &reached.at(n)) {
+      const bool forward = map.segments[r->key].to_node == n && map.segments[r->key].from_node == r->prev;
+      const double len = geometry[r->key].length_m;
+      middle.push_back({r->key, forward ? 0.0 : len, forward ? len : 0.0});
+      n = r->prev;
+    }
+    const bool leaves_at_to_node = map.segments[from_key].to_node == n;
+    std::vector<PathPiece> pieces;
+    pieces.push_back({from_key, a, leaves_at_to_node ? geometry[from_key].length_m : 0.0});
+    pieces.insert(pieces.end(), middle.rbegin(), middle.rend());
+    pieces.push_back({to_key, enters_at_from_node ? 0.0 : geometry[to_key].length_m, b});
+    std::erase_if(pieces, [](const PathPiece& p) { return p.length_m() == 0.0; });
+    if (pieces.empty()) pieces.push_back({to_key, b, b});
+    return pieces;
+  }
+
   const gnss::StreetSection* section_on(std::uint32_t key, double along_m) const {
     if (!sections || key >= geometry.size() || std::isnan(along_m)) return nullptr;
     const SegmentSection* best = nullptr;
@@ -416,6 +503,19 @@ double RoadNetwork::route_distance_m(const gnss::RoadPosition& from, const gnss:
                                      double max_m) const {
   return impl_->route(from, to, max_m);
 }
+
+std::optional<std::vector<PathPiece>> RoadNetwork::route_path(const gnss::RoadPosition& from,
+                                                              const gnss::RoadPosition& to,
+                                                              double max_m) const {
+  return impl_->path(from, to, max_m);
+}
+
+Eigen::Vector2d RoadNetwork::point_en(std::uint32_t key, double along_m) const {
+  const SegmentGeometry& g = impl_->geometry.at(key);
+  return g.start + g.dir * std::clamp(along_m, 0.0, g.length_m);
+}
+
+double RoadNetwork::segment_length_m(std::uint32_t key) const { return impl_->geometry.at(key).length_m; }
 
 const gnss::StreetSection* RoadNetwork::section_on(std::uint32_t key, double along_m) const {
   return impl_->section_on(key, along_m);

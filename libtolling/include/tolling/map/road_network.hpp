@@ -47,6 +47,17 @@ struct SegmentProjection {
   double distance_m = 0.0;  // horizontal distance to the nearest point of the segment
 };
 
+/// One stretch of a route along one segment, driven from from_along_m to to_along_m (both from the
+/// segment's from end; to < from when driven to -> from).
+struct PathPiece {
+  std::uint32_t key = 0;  // index into CityMap::segments
+  double from_along_m = 0.0;
+  double to_along_m = 0.0;
+  double length_m() const {
+    return to_along_m >= from_along_m ? to_along_m - from_along_m : from_along_m - to_along_m;
+  }
+};
+
 class RoadNetwork : public gnss::RoadCandidates {
  public:
   using Options = RoadNetworkOptions;
@@ -72,6 +83,19 @@ class RoadNetwork : public gnss::RoadCandidates {
   /// look-ups), else a bounded Dijkstra with per-thread scratch (allocates only while it grows).
   double route_distance_m(const gnss::RoadPosition& from, const gnss::RoadPosition& to,
                           double max_m) const override;
+  /// The shortest drivable path from `from` to `to` of at most max_m, as the pieces driven in order
+  /// (one-way rules obeyed; zero-length pieces left out, a single zero-length piece when from and to
+  /// are the same place): the route route_distance_m measures, its length equal to that distance up
+  /// to rounding. Nullopt when unreachable within max_m (or an unknown key / non-finite input).
+  /// Allocates (a bounded Dijkstra with predecessors per call); safe from many threads at once.
+  std::optional<std::vector<PathPiece>> route_path(const gnss::RoadPosition& from,
+                                                   const gnss::RoadPosition& to, double max_m) const;
+  /// East/north [m] (map frame) of the point along_m from segment `key`'s from end (clamped to the
+  /// segment). Throws std::out_of_range for an unknown key.
+  Eigen::Vector2d point_en(std::uint32_t key, double along_m) const;
+  /// Horizontal length of segment `key` between its nodes' east/north points (the length routes
+  /// use; RoadSegment::length_m may differ by the import's rounding). Throws std::out_of_range.
+  double segment_length_m(std::uint32_t key) const;
   /// gnss::RoadCandidates. Of the sections of segment `key`, the one whose extent (its line's ends
   /// projected onto the segment) contains along_m, else the nearest one; ties lower section index.
   /// Null when the network has no section index or the segment has no section.
