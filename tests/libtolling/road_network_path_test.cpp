@@ -101,7 +101,9 @@ void expect_paths_match(const CityMap& map, double precompute_m, std::uint32_t s
         const double len = net.segment_length_m(p.key);
         EXPECT_GE(p.from_along_m, 0.0);
         EXPECT_LE(p.to_along_m, len + 1e-9);
-        if (map.segments[p.key].oneway) EXPECT_GE(p.to_along_m, p.from_along_m) << "one-way driven backwards";
+        if (map.segments[p.key].oneway) {
+          EXPECT_GE(p.to_along_m, p.from_along_m) << "one-way driven backwards";
+        }
         if (k + 1 < path->size()) {
           const PathPiece& q = (*path)[k + 1];
           EXPECT_LT((net.point_en(p.key, p.to_along_m) - net.point_en(q.key, q.from_along_m)).norm(), 1e-6)
