@@ -196,10 +196,13 @@ TEST(ChargingPath, StandingJitterIsNotDriven) {
   std::vector<ChargeFix> fixes;
   for (int i = 0; i < 200; ++i)  // +-1.2 m around 50 m for 200 s
     fixes.push_back(fix_on(net, "line:2", 50.0 + ((i * 7) % 5 - 2) * 0.6, kT0 + i * kSecond_ns));
-  fixes.push_back(fix_on(net, "line:2", 80.0, kT0 + 205 * kSecond_ns));
+  fixes.push_back(fix_on(net, "line:2", 80.0, kT0 + 200 * kSecond_ns));
   const Driven r = run(net, zones, fixes);
-  EXPECT_TRUE(r.gaps.empty());  // 205 s of silence-free standing, then 30 m: no gap
-  EXPECT_NEAR(r.length(Evidence::Good), 80.0 - 50.0, 1e-9);
+  EXPECT_TRUE(r.gaps.empty());
+  // The charged position stays at the first fix (48.8 m: the jitter spans 2.4 m < 3 m) until the
+  // vehicle moves off to 80 m.
+  EXPECT_NEAR(r.length(Evidence::Good), 80.0 - 48.8, 1e-9);
+  EXPECT_EQ(r.pieces.size(), 1u);
 }
 
 TEST(ChargingPath, DegradedEvidenceAndCriteria) {
