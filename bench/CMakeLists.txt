@@ -7,3 +7,7 @@ foreach(src ${BENCH_SOURCES})
     benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE URBANTOLL_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
 endforeach()
+# store_bench makes a fresh PostgreSQL database per run (libpq).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BENCH_PQ REQUIRED IMPORTED_TARGET libpq)
+target_link_libraries(store_bench PRIVATE PkgConfig::BENCH_PQ)

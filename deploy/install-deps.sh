@@ -14,6 +14,8 @@ packages=(
   libgeos-dev libosmium2-dev libprotozero-dev libexpat1-dev libbz2-dev zlib1g-dev libboost-dev
   # storage
   libsqlite3-dev sqlite3 libpq-dev postgresql
+  # the charge records' hash chain (SHA-256, OpenSSL EVP)
+  libssl-dev
   # application plumbing
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libcpp-httplib-dev
   # tests and benchmarks

@@ -11,9 +11,11 @@ find_package(ZLIB REQUIRED)
 find_package(BZip2 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GEOS REQUIRED IMPORTED_TARGET geos)
+pkg_check_modules(PQ REQUIRED IMPORTED_TARGET libpq)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_link_libraries(tolling
   PUBLIC urbantoll::gnss Eigen3::Eigen
   PRIVATE urbantoll_warnings SQLite::SQLite3 Threads::Threads nlohmann_json::nlohmann_json
-          PkgConfig::GEOS EXPAT::EXPAT ZLIB::ZLIB BZip2::BZip2
+          PkgConfig::GEOS PkgConfig::PQ OpenSSL::Crypto EXPAT::EXPAT ZLIB::ZLIB BZip2::BZip2
           ${GeographicLib_LIBRARIES})
 target_include_directories(tolling PRIVATE ${GeographicLib_INCLUDE_DIRS})

@@ -22,6 +22,9 @@ file(GLOB_RECURSE TOLLING_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 add_executable(tolling_tests ${TOLLING_TEST_SOURCES})
 target_link_libraries(tolling_tests PRIVATE urbantoll::tolling urbantoll_warnings GTest::gtest_main)
 target_compile_definitions(tolling_tests PRIVATE URBANTOLL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_include_directories(tolling_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+find_package(SQLite3 REQUIRED)
+target_link_libraries(tolling_tests PRIVATE SQLite::SQLite3)
 gtest_discover_tests(tolling_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # Simulator suites (ray tracer, scenes, signals, traffic, outputs).

@@ -148,7 +148,7 @@ SqliteFixStoreOptions small_disk(Errors& errors) {
   return o;
 }
 
-TEST(SqliteFixStore, WritesRowsInWalModeWithSchemaVersion3) {
+TEST(SqliteFixStore, WritesRowsInWalModeWithSchemaVersion4) {
   TempDb db;
   {
     SqliteFixStore store(db.path());
@@ -158,7 +158,7 @@ TEST(SqliteFixStore, WritesRowsInWalModeWithSchemaVersion3) {
     EXPECT_EQ(query(db.path(), "SELECT count(*) FROM fixes"), "10\n");
   }
   EXPECT_EQ(query(db.path(), "PRAGMA journal_mode"), "wal\n");
-  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "3\n");
+  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "4\n");
   EXPECT_EQ(
       query(db.path(),
             "SELECT vehicle, time_ns, seq, week, stamp, vel_e, status, mode, nsat, nsat_in, excluded "
@@ -327,7 +327,7 @@ TEST(SqliteFixStore, MigratesAVersion1Database) {
     EXPECT_EQ(store.duplicates(), 1u);
     EXPECT_EQ(store.stored(), 1u);
   }
-  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "3\n");
+  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "4\n");
   EXPECT_EQ(query(db.path(), "SELECT count(*) FROM sqlite_master WHERE name = 'fixes_v1'"), "0\n");
   EXPECT_EQ(query(db.path(),
                   "SELECT vehicle, seq, time_ns, week, tow, stamp, vel_e, vel_n, vel_u, nsat, nsat_in, "
@@ -378,7 +378,7 @@ TEST(SqliteFixStore, MigratesAVersion2Database) {
     store.append(r);
     ASSERT_TRUE(store.flush());
   }
-  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "3\n");
+  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "4\n");
   EXPECT_EQ(query(db.path(),
                   "SELECT seq, coalesce(road, 'null'), coalesce(segment, 'null') FROM fixes ORDER BY seq"),
             "1|null|null\n2|matched|7:0\n");
@@ -386,11 +386,11 @@ TEST(SqliteFixStore, MigratesAVersion2Database) {
 
 TEST(SqliteFixStore, RefusesANewerSchemaVersion) {
   TempDb db;
-  write_sql(db.path(), "CREATE TABLE fixes(x); PRAGMA user_version = 4;");
+  write_sql(db.path(), "CREATE TABLE fixes(x); PRAGMA user_version = 5;");
   const std::string msg = thrown_message([&] { SqliteFixStore store(db.path()); });
   EXPECT_NE(msg.find(db.path()), std::string::npos) << msg;
-  EXPECT_NE(msg.find("version 4"), std::string::npos) << msg;
-  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "4\n");  // untouched
+  EXPECT_NE(msg.find("version 5"), std::string::npos) << msg;
+  EXPECT_EQ(query(db.path(), "PRAGMA user_version"), "5\n");  // untouched
 }
 
 TEST(SqliteFixStore, RefusesACorruptDatabase) {

@@ -9,44 +9,19 @@
 #include <stdexcept>
 #include <utility>
 
+#include "sqlite_schema.hpp"
+
 namespace urbantoll::store {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-constexpr int kSchemaVersion = 3;
-// Another process (an operator's sqlite3 shell, a backup) may hold the write lock for a moment;
-// longer than this, the attempt fails and is retried with back-off, so the writer never sits
-// inside SQLite for long (this also bounds the destructor beyond give_up_after).
-constexpr int kBusyTimeoutMs = 2000;
 // Rows the batch vector holds before it grows: reserved once, so the hot path does not allocate.
 constexpr std::size_t kBatchReserve = 4096;
 // flush() timeouts beyond this wait without a deadline (a deadline this far away may overflow).
 constexpr auto kForever = std::chrono::hours(24 * 365);
 
-// A rowid table (not WITHOUT ROWID): rows (~190 bytes) arrive interleaved across vehicles, so a
-// table clustered on (vehicle, time_ns) splits pages all over; measured with 200k rows of 200
-// vehicles, 500 per transaction: rowid 5.2 s / 37 MB, WITHOUT ROWID 9.1 s / 34 MB. The key index
-// still serves the duplicate read-back (a rare path).
-constexpr const char* kCreateV3 =
-    "CREATE TABLE fixes(vehicle TEXT NOT NULL, time_ns INTEGER NOT NULL, seq INTEGER NOT NULL, "
-    "week INTEGER, tow REAL, stamp REAL, x REAL, y REAL, z REAL, lat REAL, lon REAL, h REAL, "
-    "vel_e REAL, vel_n REAL, vel_u REAL, status TEXT, mode TEXT, hpl REAL, vpl REAL, nsat INTEGER, "
-    "nsat_in INTEGER, excluded TEXT, road TEXT, segment TEXT, along_m REAL, lateral_m REAL, "
-    "road_margin REAL, PRIMARY KEY(vehicle, time_ns))";
-// Version 2: the same without the map-aided columns (added empty: NULL road = no roads).
-constexpr const char* kMigrateV2[] = {
-    "ALTER TABLE fixes ADD COLUMN road TEXT", "ALTER TABLE fixes ADD COLUMN segment TEXT",
-    "ALTER TABLE fixes ADD COLUMN along_m REAL", "ALTER TABLE fixes ADD COLUMN lateral_m REAL",
-    "ALTER TABLE fixes ADD COLUMN road_margin REAL"};
-// Version 1 (user_version 0): fixes(vehicle, seq, ...) keyed by (vehicle, seq). Rows that collide
-// on the new key keep the first one written (rowid order), as the store does for new rows.
-constexpr const char* kMigrateV1 =
-    "INSERT OR IGNORE INTO fixes(vehicle, time_ns, seq, week, tow, stamp, x, y, z, lat, lon, h, "
-    "vel_e, vel_n, vel_u, status, mode, hpl, vpl, nsat, nsat_in, excluded) "
-    "SELECT vehicle, urbantoll_time_ns(week, tow), seq, week, tow, tow, x, y, z, lat, lon, h, 0, 0, 0, "
-    "status, mode, hpl, vpl, nsat, 0, excluded FROM fixes_v1 ORDER BY rowid";
 // First write wins: a re-sent epoch (vehicle retry, server restart) keeps its original fix.
 constexpr const char* kInsert =
     "INSERT INTO fixes(vehicle, time_ns, seq, week, tow, stamp, x, y, z, lat, lon, h, vel_e, vel_n, "
@@ -58,59 +33,6 @@ constexpr const char* kSelect =
     "SELECT seq, week, tow, stamp, x, y, z, lat, lon, h, vel_e, vel_n, vel_u, status, mode, hpl, vpl, "
     "nsat, nsat_in, excluded, road, segment, along_m, lateral_m, road_margin FROM fixes "
     "WHERE vehicle = ?1 AND time_ns = ?2";
-
-/// The key of version 1 rows, as the server computes it for new ones.
-std::int64_t epoch_time_ns(int week, double tow) {
-  return week >= 0 ? std::llround((week * 604800 + tow) * 1e9) : std::llround(tow * 1e9);
-}
-
-void sql_time_ns(sqlite3_context* ctx, int, sqlite3_value** argv) {
-  const int week = sqlite3_value_type(argv[0]) == SQLITE_NULL ? -1 : sqlite3_value_int(argv[0]);
-  sqlite3_result_int64(ctx, epoch_time_ns(week, sqlite3_value_double(argv[1])));
-}
-
-const char* code_name(int rc) {
-  switch (rc & 0xff) {
-    case SQLITE_ERROR:
-      return "SQLITE_ERROR";
-    case SQLITE_PERM:
-      return "SQLITE_PERM";
-    case SQLITE_ABORT:
-      return "SQLITE_ABORT";
-    case SQLITE_BUSY:
-      return "SQLITE_BUSY";
-    case SQLITE_LOCKED:
-      return "SQLITE_LOCKED";
-    case SQLITE_NOMEM:
-      return "SQLITE_NOMEM";
-    case SQLITE_READONLY:
-      return "SQLITE_READONLY";
-    case SQLITE_INTERRUPT:
-      return "SQLITE_INTERRUPT";
-    case SQLITE_IOERR:
-      return "SQLITE_IOERR";
-    case SQLITE_CORRUPT:
-      return "SQLITE_CORRUPT";
-    case SQLITE_FULL:
-      return "SQLITE_FULL";
-    case SQLITE_CANTOPEN:
-      return "SQLITE_CANTOPEN";
-    case SQLITE_PROTOCOL:
-      return "SQLITE_PROTOCOL";
-    case SQLITE_SCHEMA:
-      return "SQLITE_SCHEMA";
-    case SQLITE_CONSTRAINT:
-      return "SQLITE_CONSTRAINT";
-    case SQLITE_MISMATCH:
-      return "SQLITE_MISMATCH";
-    case SQLITE_MISUSE:
-      return "SQLITE_MISUSE";
-    case SQLITE_NOTADB:
-      return "SQLITE_NOTADB";
-    default:
-      return "SQLITE_?";
-  }
-}
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("SqliteFixStoreOptions: " + what);
@@ -130,24 +52,6 @@ void validate(const SqliteFixStoreOptions& o) {
   require(o.retry_max >= o.retry_initial,
           "retry_max (" + ms(o.retry_max) + ") must be >= retry_initial (" + ms(o.retry_initial) + ")");
   require(o.give_up_after >= milliseconds(0), "give_up_after must be >= 0 (got " + ms(o.give_up_after) + ")");
-}
-
-std::string column_text(sqlite3_stmt* st, int col) {
-  const unsigned char* t = sqlite3_column_text(st, col);
-  return t ? std::string(reinterpret_cast<const char*>(t),
-                         static_cast<std::size_t>(sqlite3_column_bytes(st, col)))
-           : std::string();
-}
-
-// quick_check reports "*** in database main ***" then one problem a line: keep the first problem.
-std::string first_problem(const std::string& report) {
-  std::size_t begin = 0;
-  while (begin < report.size()) {
-    const std::size_t end = std::min(report.find('\n', begin), report.size());
-    if (report.compare(begin, 3, "***") != 0) return report.substr(begin, end - begin);
-    begin = end + 1;
-  }
-  return report;
 }
 
 void bind_text(sqlite3_stmt* st, int col, const std::string& s) {
@@ -178,7 +82,7 @@ SqliteFixStore::SqliteFixStore(const std::string& path, SqliteFixStoreOptions op
     : path_(path), options_(std::move(options)) {
   validate(options_);
   open_checked();
-  create_or_migrate();
+  migrate_sqlite_schema(db_.get(), path_);
   read_summary();
   insert_ = prepare(kInsert);
   select_ = prepare(kSelect);
@@ -190,75 +94,8 @@ SqliteFixStore::SqliteFixStore(const std::string& path, SqliteFixStoreOptions op
 }
 
 void SqliteFixStore::open_checked() {
-  sqlite3* db = nullptr;
-  // NOMUTEX: the connection is used by one thread at a time (this constructor, then the writer).
-  const int rc = sqlite3_open_v2(path_.c_str(), &db,
-                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
-  db_.reset(db);  // closed even when open failed
-  if (rc != SQLITE_OK) throw std::runtime_error(path_ + ": cannot open: " + sqlite3_errmsg(db));
-  sqlite3_extended_result_codes(db, 1);
-  sqlite3_busy_timeout(db, kBusyTimeoutMs);
-
-  sqlite3_stmt* raw = nullptr;
-  int check = sqlite3_prepare_v2(db, "PRAGMA quick_check", -1, &raw, nullptr);
-  Stmt st(raw);
-  std::string first = sqlite3_errmsg(db);
-  if (check == SQLITE_OK) {
-    check = sqlite3_step(st.get());
-    first = check == SQLITE_ROW ? first_problem(column_text(st.get(), 0)) : sqlite3_errmsg(db);
-  }
-  if ((check & 0xff) == SQLITE_NOTADB) throw std::runtime_error(path_ + ": not an SQLite database");
-  if (check != SQLITE_ROW && (check & 0xff) != SQLITE_CORRUPT)
-    throw std::runtime_error(path_ + ": cannot check the database: " + first + " (" + code_name(check) + ")");
-  if (check != SQLITE_ROW || first != "ok")
-    throw std::runtime_error(path_ + ": database is corrupt (quick_check: " + first +
-                             "); refusing to use it");
-  st.reset();
-
-  // synchronous=NORMAL in WAL mode: a commit survives a crash of the process (kill -9); a power
-  // loss or an OS crash may lose the last transactions (never corrupts the file).
-  exec("PRAGMA journal_mode=WAL");
-  exec("PRAGMA synchronous=NORMAL");
+  db_.reset(open_sqlite_checked(path_, false).release());
   if (options_.max_pages > 0) exec(("PRAGMA max_page_count=" + std::to_string(options_.max_pages)).c_str());
-}
-
-void SqliteFixStore::create_or_migrate() {
-  const std::int64_t version = query_int("PRAGMA user_version");
-  if (version == kSchemaVersion) return;
-  if (version > kSchemaVersion)
-    throw std::runtime_error(path_ + ": schema version " + std::to_string(version) +
-                             " is newer than this program's (" + std::to_string(kSchemaVersion) +
-                             "); refusing to use it");
-  const bool v1 = query_int("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'fixes'") > 0;
-  if (v1 && query_int("SELECT count(*) FROM pragma_table_info('fixes') WHERE name IN "
-                      "('vehicle', 'seq', 'week', 'tow')") != 4)
-    throw std::runtime_error(path_ + ": table fixes has an unknown layout (user_version " +
-                             std::to_string(version) + "); refusing to use it");
-  if (sqlite3_create_function(db_.get(), "urbantoll_time_ns", 2, SQLITE_UTF8 | SQLITE_DETERMINISTIC, nullptr,
-                              sql_time_ns, nullptr, nullptr) != SQLITE_OK)
-    throw std::runtime_error(path_ + ": " + sqlite3_errmsg(db_.get()));
-  exec("BEGIN IMMEDIATE");
-  try {
-    if (version == 2) {
-      for (const char* sql : kMigrateV2) exec(sql);
-    } else {
-      create_v3(v1);
-    }
-    exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
-    exec("COMMIT");
-  } catch (...) {
-    sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
-}
-
-// A new table, or one from version 1's rows (in the open transaction).
-void SqliteFixStore::create_v3(bool v1) {
-  if (v1) exec("ALTER TABLE fixes RENAME TO fixes_v1");
-  exec(kCreateV3);
-  if (!v1) return;
-  exec(kMigrateV1);
-  exec("DROP TABLE fixes_v1");
 }
 
 void SqliteFixStore::read_summary() {
@@ -283,7 +120,7 @@ void SqliteFixStore::exec(const char* sql) const {
   if (rc != SQLITE_OK) {
     const std::string msg = err ? err : sqlite3_errmsg(db_.get());
     sqlite3_free(err);
-    throw std::runtime_error(path_ + ": " + sql + ": " + msg + " (" + code_name(rc) + ")");
+    throw std::runtime_error(path_ + ": " + sql + ": " + msg + " (" + sqlite_code_name(rc) + ")");
   }
 }
 
@@ -291,8 +128,8 @@ std::int64_t SqliteFixStore::query_int(const char* sql) const {
   Stmt st = prepare(sql);
   const int rc = sqlite3_step(st.get());
   if (rc != SQLITE_ROW)
-    throw std::runtime_error(path_ + ": " + sql + ": " + sqlite3_errmsg(db_.get()) + " (" + code_name(rc) +
-                             ")");
+    throw std::runtime_error(path_ + ": " + sql + ": " + sqlite3_errmsg(db_.get()) + " (" +
+                             sqlite_code_name(rc) + ")");
   return sqlite3_column_int64(st.get(), 0);
 }
 
@@ -541,15 +378,15 @@ int SqliteFixStore::read_existing(const FixRecord& appended) {
                        &e.lon, &e.h,     &e.vel_e, &e.vel_n, &e.vel_u};
     int col = 2;
     for (double* v : reals) *v = sqlite3_column_double(st, col++);
-    e.status = column_text(st, 13);
-    e.mode = column_text(st, 14);
+    e.status = sqlite_column_text(st, 13);
+    e.mode = sqlite_column_text(st, 14);
     e.hpl = sqlite3_column_double(st, 15);
     e.vpl = sqlite3_column_double(st, 16);
     e.nsat = sqlite3_column_int(st, 17);
     e.nsat_in = sqlite3_column_int(st, 18);
-    e.excluded = column_text(st, 19);
-    e.road = column_text(st, 20);
-    e.segment = column_text(st, 21);
+    e.excluded = sqlite_column_text(st, 19);
+    e.road = sqlite_column_text(st, 20);
+    e.segment = sqlite_column_text(st, 21);
     e.along_m = sqlite3_column_double(st, 22);
     e.lateral_m = sqlite3_column_double(st, 23);
     e.road_margin = sqlite3_column_double(st, 24);
@@ -620,7 +457,7 @@ void SqliteFixStore::give_up(Lock& lock) {
 }
 
 std::string SqliteFixStore::error_text(int rc) const {
-  std::string text = path_ + ": " + sqlite3_errmsg(db_.get()) + " (" + code_name(rc);
+  std::string text = path_ + ": " + sqlite3_errmsg(db_.get()) + " (" + sqlite_code_name(rc);
   if (rc != (rc & 0xff)) text += ", extended " + std::to_string(rc);
   return text + ")";
 }

@@ -51,8 +51,8 @@ class SqliteFixStore final : public FixStore {
  public:
   /// Opens (creates) the database, checks it (`PRAGMA quick_check`: a corrupt file throws, naming
   /// the file and the first problem), creates or migrates the schema (PRAGMA user_version; version
-  /// 1, the (vehicle, seq) table of earlier releases, and version 2, without the road columns, are
-  /// migrated in place to version 3); throws
+  /// 1, the (vehicle, seq) table of earlier releases, version 2, without the road columns, and
+  /// version 3, without the charges table, are migrated in place to version 4); throws
   /// std::runtime_error on failure.
   explicit SqliteFixStore(const std::string& path, SqliteFixStoreOptions options = {});
   ~SqliteFixStore() override;  // flushes (bounded by give_up_after), stops the writer, closes
@@ -90,8 +90,6 @@ class SqliteFixStore final : public FixStore {
 
   // Open (constructor).
   void open_checked();
-  void create_or_migrate();
-  void create_v3(bool from_v1);
   void read_summary();
   Stmt prepare(const char* sql) const;
   void exec(const char* sql) const;

@@ -25,4 +25,8 @@ StoreWriters open_writers(const std::string& db);
 /// A read-only view for the audit.
 std::unique_ptr<AuditReader> open_reader(const std::string& db);
 
+/// `db` safe to log: the password of a URL (postgresql://user:secret@host/db), of a `password=`
+/// query parameter or of a keyword/value string ("host=h password=secret") replaced by "***".
+std::string redact_db_url(const std::string& db);
+
 }  // namespace urbantoll::store
