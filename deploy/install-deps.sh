@@ -22,6 +22,8 @@ packages=(
   rtklib
   # test and demo scripts: arithmetic and checks (python3, standard library only), HTTP (/metrics)
   python3 curl
+  # the HTML trip report's browser test (tests/cli/audit_report.sh): headless Chromium
+  chromium
 )
 
 missing=()

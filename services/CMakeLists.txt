@@ -16,7 +16,7 @@ add_library(urbantoll::sim ALIAS sim)
 # CSV of `solve` (also written by replay), server (everything `serve` runs but its command line)
 # and replay (likewise).
 add_library(service_common STATIC common/dds_convert.cpp common/dds_security.cpp common/positioning_settings.cpp
-  common/trench_sections.cpp common/road_map.cpp)
+  common/trench_sections.cpp common/road_map.cpp common/charges_csv.cpp)
 target_include_directories(service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(service_common PUBLIC urbantoll::gnss urbantoll::tolling urbantoll::proto CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE urbantoll_warnings)
@@ -39,5 +39,14 @@ list(FILTER REPLAY_SOURCES EXCLUDE REGEX "replay_command\\.cpp$")
 add_library(replay STATIC ${REPLAY_SOURCES})
 target_link_libraries(replay PUBLIC urbantoll::service_common fix_csv Threads::Threads PRIVATE urbantoll_warnings)
 add_library(urbantoll::replay ALIAS replay)
+
+# The audit (docs/audit.md): read-only queries over a store's AuditReader, their JSON, the HTML
+# trip report and the HTTP API; `audit`'s command line (audit_command.cpp) goes into the program.
+file(GLOB AUDIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/audit/*.cpp)
+list(FILTER AUDIT_SOURCES EXCLUDE REGEX "audit_command\\.cpp$")
+add_library(audit STATIC ${AUDIT_SOURCES})
+target_link_libraries(audit PUBLIC urbantoll::service_common urbantoll::tolling nlohmann_json::nlohmann_json
+  PRIVATE urbantoll_warnings cpp-httplib)
+add_library(urbantoll::audit ALIAS audit)
 
 add_subdirectory(cli)

@@ -38,7 +38,7 @@ add_subdirectory(security)
 # Service libraries (services/common, server, replay) tested on their own.
 file(GLOB SERVICES_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/services/*.cpp)
 add_executable(services_tests ${SERVICES_TEST_SOURCES})
-target_link_libraries(services_tests PRIVATE urbantoll::server urbantoll::replay urbantoll_warnings GTest::gtest_main)
+target_link_libraries(services_tests PRIVATE urbantoll::server urbantoll::replay urbantoll::audit cpp-httplib urbantoll_warnings GTest::gtest_main)
 target_include_directories(services_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(services_tests PRIVATE URBANTOLL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(services_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -28,5 +28,8 @@ std::function<int()> add_trench_learn_command(CLI::App& trench);
 /// Adds `roads` with `match` (roads_command.cpp: fixes onto the roads by the nearest-segment or HMM
 /// baseline, docs/map-matching-baselines.md).
 std::function<int()> add_roads_command(CLI::App& app);
+/// Adds `audit` (services/audit/audit_command.cpp: charges, totals, explain, verify, integrity,
+/// report, http; docs/audit.md).
+std::function<int()> add_audit_command(CLI::App& app);
 
 }  // namespace urbantoll::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   runners["sim"] = urbantoll::cli::add_sim_command(app);
   runners["trench"] = urbantoll::cli::add_trench_command(app, {urbantoll::cli::add_trench_learn_command});
   runners["roads"] = urbantoll::cli::add_roads_command(app);
+  runners["audit"] = urbantoll::cli::add_audit_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
