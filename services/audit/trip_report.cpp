@@ -330,6 +330,7 @@ class Page {
            "circle.fix').length));"
            " r.setAttribute('data-path-pieces', String(document.querySelectorAll('#matched-path "
            "polyline').length));"
+           " r.setAttribute('data-scripts', String(document.scripts.length));"
            " r.setAttribute('data-ready', '1'); })();</script>\n</body>\n</html>\n";
   }
 
