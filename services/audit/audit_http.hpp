@@ -21,7 +21,8 @@ struct AuditHttpOptions {
   std::string bind = "127.0.0.1";  // loopback unless the operator says otherwise
   int port = 0;                    // 0: any free port (see AuditHttpServer::port)
   /// Per answer. 10000 charges is ~10 MB of JSON: a client pages by day or vehicle beyond that.
-  QueryLimits limits{10000, 180000};
+  /// 36000 fixes (an hour at 10 Hz, ~11 MB) per explained trip; a longer one says it was cut.
+  QueryLimits limits{10000, 36000};
   TripReportOptions report;
   std::string validate() const;
 };
