@@ -5,10 +5,13 @@
 #  2. The service: starts `urbantoll serve` (SQLite store, Fast DDS on loopback) in the background,
 #     replays the same drive as a small fleet with `urbantoll replay`, waits for the fixes, prints a
 #     summary and the accuracy of one vehicle's fixes received over DDS, then stops the server (SIGTERM).
-#  3. Map-aided positioning: a simulated vehicle on the London St George's map solved with --roads
-#     and --trench (sections derived from the map's buildings); its share of epochs on the true segment.
+#  3. The charging city: a simulated fleet on the London St George's map across the Congestion
+#     Charge Zone, over DDS to `urbantoll serve` with roads, derived Urban Trench sections, zones and
+#     a tariff; charges per vehicle and zone against the simulator's truth, chains verified, one
+#     trip's HTML report written.
 # Environment: URBANTOLL_BIN (build/bin), URBANTOLL_OUT (out/), URBANTOLL_DOMAIN (DDS domain, 0),
-# URBANTOLL_VEHICLES (5), URBANTOLL_SPEED (200 x real time, or max), URBANTOLL_METRICS_PORT (9464).
+# URBANTOLL_VEHICLES (5), URBANTOLL_SPEED (200 x real time, or max), URBANTOLL_METRICS_PORT (9464),
+# URBANTOLL_LONDON_VEHICLES (10).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bin=${URBANTOLL_BIN:-$here/build/bin}
@@ -89,23 +92,65 @@ else
 fi
 echo
 
-# --- Map-aided positioning: a simulated vehicle on the London St George's map -------------------
+# --- The charging city: a simulated fleet crossing the London Congestion Charge Zone -----------
+# Roads and buildings of St George's Circus (OSM), Urban Trench sections derived from them, the
+# CCZ (TfL) and an example per-km tariff; the fleet published over DDS to `serve`, which positions
+# (track + map + trench), charges and stores; the audit prints the charges, verifies the chains
+# and writes one trip's HTML report; the charged metres are compared with the simulator's truth.
 london=$here/tests/data/osm-london-st-georges/st_georges_cycletrack.osm
 gps_nav=$here/tests/data/rtklib-static-2005/brdc1820.10n
-sim_out=$out/london-sim
-echo "== urbantoll sim + solve --roads --trench: 2 vehicles x 120 s on London St George's (GPS)"
-"$bin/urbantoll" sim --city "$london" --nav "$gps_nav" --systems G --duration 120 --vehicles 2 --seed 5 \
-  --out "$sim_out" --quiet
-"$bin/urbantoll" trench derive --city "$london" --out "$sim_out/sections.derived.geojson" 2> "$out/trench-derive.log"
-"$bin/urbantoll" solve --quiet --obs "$sim_out/sim-0001.obs" --nav "$gps_nav" --systems G \
-  --roads "$london" --trench "$sim_out/sections.derived.geojson" --out "$out/london-map-fixes.csv"
-python3 - "$out/london-map-fixes.csv" "$sim_out/sim-0001.truth.csv" << 'PY'
+zones=$here/tests/data/zones/london-ccz/london-ccz.json
+tariff=$here/deploy/examples/london-ccz-tariff.json
+fleet=${URBANTOLL_LONDON_VEHICLES:-10}
+seed=21  # not a seed of the tests or of bench/tolling_eval.py's held-out fleet
+tolling=$out/tolling
+sim_out=$tolling/random-s$seed  # bench/tolling_eval.py's run folder: it reuses this simulation
+rm -rf "$tolling"
+echo "== urbantoll sim: $fleet vehicles x 300 s on London St George's (GPS), across the CCZ boundary"
+"$bin/urbantoll" sim --city "$london" --nav "$gps_nav" --systems G --duration 300 --vehicles "$fleet" \
+  --seed "$seed" --out "$sim_out" --quiet
+"$bin/urbantoll" trench derive --city "$london" --out "$tolling/sections.geojson" 2> "$out/trench-derive.log"
+ldb=$out/london-demo.db
+rm -f "$ldb" "$ldb-wal" "$ldb-shm"
+echo "== urbantoll serve --roads --trench --zones --tariffs: SQLite $ldb, DDS domain $domain"
+"$bin/urbantoll" serve --domain "$domain" --db "$ldb" --metrics-port "$metrics_port" --systems G \
+  --roads "$london" --trench "$tolling/sections.geojson" --zones "$zones" --tariffs "$tariff" \
+  > "$out/serve-london.log" 2>&1 &
+server_pid=$!
+sleep 1
+kill -0 "$server_pid" 2> /dev/null || { cat "$out/serve-london.log"; echo "demo: the server did not start" >&2; exit 1; }
+sources=()
+for f in "$sim_out"/sim-*.obs; do sources+=("$f"); done
+"$bin/urbantoll" replay --domain "$domain" --source "${sources[@]}" --id-prefix sim --nav "$gps_nav" \
+  --systems G --speed "$speed" --wait-fixes 30 > "$out/replay-london.txt"
+stop_server  # SIGTERM: open trips close, their charges are stored
+grep "^serve: charges" "$out/serve-london.log" || true
+echo
+echo "== urbantoll audit charges (first lines; all in $out/london-charges.csv)"
+"$bin/urbantoll" audit charges --db "$ldb" --format csv > "$out/london-charges.csv"
+head -6 "$out/london-charges.csv"
+echo
+echo "== urbantoll audit integrity"
+"$bin/urbantoll" audit integrity --db "$ldb" --format table
+echo
+echo "== urbantoll audit verify"
+"$bin/urbantoll" audit verify --db "$ldb"
+echo
+echo "== charged distance per vehicle against the simulator's truth (bench/tolling_eval.py)"
+python3 "$here/bench/tolling_eval.py" "$bin" "$here/tests/data" "$tolling" --seeds "$seed" --vehicles "$fleet" \
+  --duration 300 --outside-vehicles 0 --boundary-vehicles 0 --crossing-vehicles 0 \
+  --charges "$out/london-charges.csv" 2> "$out/tolling-eval.log"
+read -r trip_vehicle trip_id < <(python3 - "$out/london-charges.csv" << 'PY'
 import csv, sys
-fixes = {round(float(r["tow"]), 3): r for r in csv.DictReader(open(sys.argv[1]))}
-truth = list(csv.DictReader(open(sys.argv[2])))
-on = sum(1 for t in truth if fixes.get(round(float(t["tow"]), 3), {}).get("segment") == t["segment"])
-matched = sum(1 for r in fixes.values() if r["road"] == "matched")
-print(f"map-aided           sim-0001: {matched} of {len(fixes)} epochs matched to a road segment, "
-      f"{100.0 * on / len(truth):.1f}% on the simulator's true segment")
-print(f"                    fixes with segment, along_m, lateral_m, road_margin: {sys.argv[1]}")
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if float(r["distance_m"]) > 0]
+best = max(rows, key=lambda r: float(r["distance_m"])) if rows else None
+print(best["vehicle"], best["trip"]) if best else print("- -")
 PY
+)
+if [ "$trip_vehicle" != "-" ]; then
+  "$bin/urbantoll" audit report --db "$ldb" --vehicle "$trip_vehicle" --trip "$trip_id" --roads "$london" \
+    --zones "$zones" --out "$out/trip-report.html"
+  echo
+  echo "trip report ($trip_vehicle, trip $trip_id): $out/trip-report.html (open it in a browser)"
+fi
+echo "database: $ldb; server log $out/serve-london.log"

@@ -122,6 +122,30 @@
       </qos>
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
+    <!-- serve --zones: charge events (server/dds_context.cpp charge_writer_qos: the store is the
+         record, 100 unacknowledged events per vehicle are minutes of a lagging reader). -->
+    <data_writer profile_name="urbantoll_charge_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>100</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>-1</max_samples>
+          <max_instances>200000</max_instances>
+          <max_samples_per_instance>100</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
 
     <!-- For publishers: epochs reliable keep-all with a bounded queue (write() blocks instead of
          dropping), ephemerides and ionosphere transient-local. allocated_samples = max_samples:

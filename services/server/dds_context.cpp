@@ -67,6 +67,22 @@ fdds::DataWriterQos fix_writer_qos() {
   return q;
 }
 
+fdds::DataWriterQos charge_writer_qos() {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // A vehicle completes a charge record at most every few seconds (zone exit, band boundary,
+  // trip close): 100 unacknowledged per vehicle is minutes of a lagging reader. The store, not
+  // DDS, is the record; a reader that missed events reads them through the audit.
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 100;
+  q.resource_limits().max_samples = fdds::LENGTH_UNLIMITED;
+  q.resource_limits().max_instances = 200000;
+  q.resource_limits().max_samples_per_instance = 100;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  return q;
+}
+
 namespace {
 
 template <class T>
@@ -140,6 +156,9 @@ DdsContext::DdsContext(const DdsContextOptions& options) {
     fdds::Topic* iono =
         make_topic(participant_, kIonosphereTopic, type_support<dds::IonosphereCoefficientsPubSubType>());
     fdds::Topic* fixes = make_topic(participant_, kFixTopic, type_support<dds::PositionFixPubSubType>());
+    fdds::Topic* charges =
+        options.charges ? make_topic(participant_, kChargeTopic, type_support<dds::ChargeEventPubSubType>())
+                        : nullptr;
     subscriber_ = check(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "subscriber");
     // Epochs come from writers in vehicle partitions (a vehicle's own id, a fleet's ids) and from
     // writers in no partition (the unsecured demo, the Cyclone DDS publisher). Fast DDS 2.9 (EDP
@@ -158,16 +177,19 @@ DdsContext::DdsContext(const DdsContextOptions& options) {
       ephemeris_reader_ = subscriber_->create_datareader_with_profile(ephs, kEphemerisReaderProfile);
       iono_reader_ = subscriber_->create_datareader_with_profile(iono, kIonosphereReaderProfile);
       fix_writer_ = publisher_->create_datawriter_with_profile(fixes, kFixWriterProfile);
+      if (charges) charge_writer_ = publisher_->create_datawriter_with_profile(charges, kChargeWriterProfile);
     } else {
       epoch_reader_ = epoch_subscriber->create_datareader(epochs, epoch_reader_qos(options.max_vehicles));
       ephemeris_reader_ = subscriber_->create_datareader(ephs, ephemeris_reader_qos());
       iono_reader_ = subscriber_->create_datareader(iono, ephemeris_reader_qos());
       fix_writer_ = publisher_->create_datawriter(fixes, fix_writer_qos());
+      if (charges) charge_writer_ = publisher_->create_datawriter(charges, charge_writer_qos());
     }
     check(epoch_reader_, "epoch reader");
     check(ephemeris_reader_, "ephemeris reader");
     check(iono_reader_, "ionosphere reader");
     check(fix_writer_, "fix writer");
+    if (charges) check(charge_writer_, "charge writer (profile " + std::string(kChargeWriterProfile) + ")");
     const auto& rl = epoch_reader_->get_qos().resource_limits();
     spdlog::info(
         "DDS epoch reader: history depth {}, max_samples {}, max_instances {}, max_samples_per_instance {}",

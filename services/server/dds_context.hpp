@@ -1,4 +1,4 @@
-// The server's DDS entities: one participant, a publisher and a subscriber, the four topics and
+// The server's DDS entities: one participant, a publisher and a subscriber, the topics and
 // their endpoints. QoS from an XML profiles file (deploy/dds/profiles.xml) when one is given,
 // else the equivalent programmatic QoS below. Everything is deleted in the destructor.
 #pragma once
@@ -23,6 +23,7 @@ inline constexpr const char* kEpochTopic = "urbantoll/GnssEpoch";
 inline constexpr const char* kEphemerisTopic = "urbantoll/BroadcastEphemeris";
 inline constexpr const char* kIonosphereTopic = "urbantoll/Ionosphere";
 inline constexpr const char* kFixTopic = "urbantoll/PositionFix";
+inline constexpr const char* kChargeTopic = "urbantoll/ChargeEvent";
 
 /// Profile names in the XML file.
 inline constexpr const char* kParticipantProfile = "urbantoll_participant";
@@ -30,12 +31,14 @@ inline constexpr const char* kEpochReaderProfile = "urbantoll_epoch_reader";
 inline constexpr const char* kEphemerisReaderProfile = "urbantoll_ephemeris_reader";
 inline constexpr const char* kIonosphereReaderProfile = "urbantoll_ionosphere_reader";
 inline constexpr const char* kFixWriterProfile = "urbantoll_fix_writer";
+inline constexpr const char* kChargeWriterProfile = "urbantoll_charge_writer";
 
 /// Programmatic defaults (the same values as deploy/dds/profiles.xml).
 /// max_vehicles: the epoch reader's instance limit is derived from it (kReaderInstancesPerVehicle).
 eprosima::fastdds::dds::DataReaderQos epoch_reader_qos(std::size_t max_vehicles = 200000);
 eprosima::fastdds::dds::DataReaderQos ephemeris_reader_qos();
 eprosima::fastdds::dds::DataWriterQos fix_writer_qos();
+eprosima::fastdds::dds::DataWriterQos charge_writer_qos();
 
 /// The epoch reader keeps room for twice the vehicles the server tracks: a sender that fills the
 /// server's vehicle limit still leaves the reader able to deliver (and the server to refuse, with
@@ -48,6 +51,7 @@ struct DdsContextOptions {
   service::SecurityOptions security;  // empty dir = unsecured
   std::string interfaces;             // network interfaces for DDS (docs/security.md)
   std::size_t max_vehicles = 200000;  // sizes the epoch reader's instances
+  bool charges = false;               // a ChargeEvent writer (serve --zones)
   /// Receives discovery events (writers appearing / leaving); must outlive the context.
   eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
 };
@@ -64,6 +68,8 @@ class DdsContext {
   eprosima::fastdds::dds::DataReader* ephemeris_reader() const { return ephemeris_reader_; }
   eprosima::fastdds::dds::DataReader* ionosphere_reader() const { return iono_reader_; }
   eprosima::fastdds::dds::DataWriter* fix_writer() const { return fix_writer_; }
+  /// Null unless DdsContextOptions::charges.
+  eprosima::fastdds::dds::DataWriter* charge_writer() const { return charge_writer_; }
 
  private:
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
@@ -73,6 +79,7 @@ class DdsContext {
   eprosima::fastdds::dds::DataReader* ephemeris_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* iono_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* fix_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* charge_writer_ = nullptr;
 };
 
 }  // namespace urbantoll::server

@@ -1,5 +1,7 @@
 #include "server/epoch_processor.hpp"
 
+#include "common/charge_fix_convert.hpp"
+
 #include <malloc.h>
 
 #include <algorithm>
@@ -38,8 +40,13 @@ void EpochProcessor::reject(EpochRejection r, const dds::GnssEpoch& s) {
   ctx_.log->log(r, s.vehicle_id().to_string(), s.sequence_number());
 }
 
+EpochProcessor::EpochProcessor(const ProcessingContext& ctx) : ctx_(ctx) {
+  if (ctx_.charging) charger_ = std::make_unique<charging::Charger>(ctx_.charging);
+}
+
 void EpochProcessor::tick(Clock::time_point now) {
   release_quiet(now);
+  close_silent_trips(now);
   if (ctx_.idle_timeout_s <= 0) return;
   // Sweep a tenth of the timeout apart (at least a second): a vehicle leaves at most 10 % late.
   const auto timeout =
@@ -50,7 +57,9 @@ void EpochProcessor::tick(Clock::time_point now) {
       now - timeout, ctx_.store->answered(), [this](const std::string& id, const VehicleState& v) {
         if (v.has_fix_instance)
           ctx_.publisher->forget(id);  // frees the fix writer's instance of that vehicle
+        if (charger_) charger_->forget(id, charge_out_);  // its open trip closes
       });
+  emit_charges();
   if (n == 0) return;
   ctx_.metrics->vehicles_evicted.fetch_add(n, std::memory_order_relaxed);
   ctx_.vehicles_tracked->fetch_sub(n, std::memory_order_relaxed);
@@ -167,6 +176,43 @@ void EpochProcessor::store(const std::string& id, const HeldFixTag& tag, Vehicle
   service::to_dds(id, tag.sequence, fix, tag.sent_time_s, out, segment);
   v.store_ticket = ctx_.store->append(to_record(out, tag.time_ns));
   v.has_fix_instance = true;
+  if (charger_) charge(id, tag, fix);
+}
+
+void EpochProcessor::charge(const std::string& id, const HeldFixTag& tag, const gnss::Fix& fix) {
+  const charging::FixOutcome o = charger_->add(id, service::to_charge_fix(fix, tag.sequence), charge_out_);
+  if (o == charging::FixOutcome::Duplicate || o == charging::FixOutcome::OutOfOrder)
+    ctx_.metrics->charge_fixes_refused.fetch_add(1, std::memory_order_relaxed);
+  emit_charges();
+}
+
+void EpochProcessor::emit_charges() {
+  if (!charger_) return;
+  ctx_.metrics->charge_trips.fetch_add(charge_out_.trips.size(), std::memory_order_relaxed);
+  for (auto& r : charge_out_.records) ctx_.charges->append(std::move(r));
+  charge_out_.records.clear();
+  charge_out_.trips.clear();
+}
+
+void EpochProcessor::close_silent_trips(Clock::time_point now) {
+  // The server's clock, not the fixes': replayed drives carry old times. Once a second at most;
+  // the vehicle's held fixes were released (held_release_s < trip_silence_s) before its trip closes.
+  if (!charger_ || now - last_trip_check_ < std::chrono::seconds(1)) return;
+  last_trip_check_ = now;
+  const auto cutoff = now - std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(ctx_.charging->options.trip_silence_s));
+  vehicles_.for_each([&](const std::string& id, VehicleState& v) {
+    if (v.last_seen >= cutoff) return;
+    release_held(id, v);
+    charger_->close(id, charge_out_);
+  });
+  emit_charges();
+}
+
+void EpochProcessor::close_all_trips() {
+  if (!charger_) return;
+  charger_->close_all(charge_out_);
+  emit_charges();
 }
 
 void EpochProcessor::hold_or_store(const std::string& id, const HeldFixTag& tag, VehicleState& v,

@@ -19,6 +19,8 @@
 #include "server/vehicle_registry.hpp"
 #include "server/writer_directory.hpp"
 #include "tolling/map/road_network.hpp"
+#include "tolling/charging/charger.hpp"
+#include "tolling/store/charge_store.hpp"
 #include "tolling/store/fix_store.hpp"
 
 namespace urbantoll::server {
@@ -46,19 +48,26 @@ struct ProcessingContext {
   EphemerisBook* ephemerides = nullptr;
   FixOutput* publisher = nullptr;
   store::FixStore* store = nullptr;
+  /// Charging (--zones, --tariffs): each shard charges its vehicles' final fixes; the records go to
+  /// `charges` (which publishes them once committed). Null = no charging.
+  std::shared_ptr<const charging::ChargingContext> charging;
+  store::ChargeStore* charges = nullptr;
   RejectionLog* log = nullptr;
   std::atomic<std::size_t>* vehicles_tracked = nullptr;  // over all shards
 };
 
 class EpochProcessor {
  public:
-  explicit EpochProcessor(const ProcessingContext& ctx) : ctx_(ctx) {}
+  explicit EpochProcessor(const ProcessingContext& ctx);
   void process(EpochItem& item);
   /// Periodic work of the shard (ShardPool::Tick): releases quiet vehicles' held fixes, evicts
   /// idle vehicles.
   void tick(std::chrono::steady_clock::time_point now);
   /// Releases every vehicle's held fixes (at shutdown, once the workers stopped).
   void release_all_held();
+  /// Closes every open trip and hands its charges to the store (at shutdown, after
+  /// release_all_held: a server stop ends the trips; the next fix starts a new one).
+  void close_all_trips();
   const VehicleRegistry& vehicles() const { return vehicles_; }
 
  private:
@@ -77,12 +86,18 @@ class EpochProcessor {
                      Order order);
   void release_held(const std::string& id, VehicleState& v);
   void release_quiet(std::chrono::steady_clock::time_point now);
+  void charge(const std::string& id, const HeldFixTag& tag, const gnss::Fix& fix);
+  void close_silent_trips(std::chrono::steady_clock::time_point now);
+  void emit_charges();
 
   const ProcessingContext& ctx_;
   VehicleRegistry vehicles_;
   gnss::ObsEpoch epoch_;  // reused: large fixed-capacity buffers
   std::chrono::steady_clock::time_point last_sweep_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_release_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_trip_check_ = std::chrono::steady_clock::now();
+  std::unique_ptr<charging::Charger> charger_;  // --zones: this shard's vehicles
+  charging::ChargeOutput charge_out_;           // scratch: records and trips of one call
 };
 
 }  // namespace urbantoll::server

@@ -1,5 +1,7 @@
 #include "server/metrics.hpp"
 
+#include "tolling/charging/charge_record.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -133,6 +135,24 @@ std::string render_prometheus(const ServerMetrics& m, const MetricGauges& g) {
   counter(out, "urbantoll_road_fixes_released_early_total",
           "Fixes released before the decoder's lag passed (their vehicle went quiet, or shutdown).",
           m.road_fixes_released_early.load(std::memory_order_relaxed));
+  out +=
+      "# HELP urbantoll_charges_total Charge records committed to the store (--zones), by evidence class.\n"
+      "# TYPE urbantoll_charges_total counter\n";
+  for (const charging::Evidence e : {charging::Evidence::Good, charging::Evidence::Degraded,
+                                     charging::Evidence::Bridged, charging::Evidence::Entry})
+    line(out, "urbantoll_charges_total", std::string("evidence=\"") + charging::to_string(e) + "\"",
+         static_cast<double>(m.charges_stored[static_cast<std::size_t>(e)].load(std::memory_order_relaxed)));
+  out +=
+      "# HELP urbantoll_charged_metres_total Metres of the committed charge records.\n"
+      "# TYPE urbantoll_charged_metres_total counter\n";
+  line(out, "urbantoll_charged_metres_total", "",
+       static_cast<double>(m.charged_mm.load(std::memory_order_relaxed)) / 1000.0);
+  counter(out, "urbantoll_charged_minor_total", "Amount billed by the committed records, in minor units (held excluded).",
+          m.charged_minor.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_charge_trips_total", "Trips the charging closed.", m.charge_trips.load(std::memory_order_relaxed));
+  counter(out, "urbantoll_charge_fixes_refused_total",
+          "Fixes the charging refused (duplicate or out of order for the vehicle's trip).",
+          m.charge_fixes_refused.load(std::memory_order_relaxed));
   if (g.store_health) {
     const store::StoreHealth h = g.store_health();
     gauge(out, "urbantoll_store_healthy", "1 while the store commits, 0 while its commits fail.",

@@ -59,6 +59,13 @@ struct ServerMetrics {
   // matched), as solved (before the decoder's revision); held fixes released early (vehicle quiet).
   std::array<std::atomic<std::uint64_t>, 5> road_epochs{};
   std::atomic<std::uint64_t> road_fixes_released_early{0};
+  // Charging (--zones, --tariffs): records committed by evidence class (good, degraded, bridged,
+  // entry), their metres and billed minor units, trips closed, fixes the charging refused.
+  std::array<std::atomic<std::uint64_t>, 4> charges_stored{};
+  std::atomic<std::uint64_t> charged_mm{0};  // millimetres, integer for an atomic counter
+  std::atomic<std::uint64_t> charged_minor{0};
+  std::atomic<std::uint64_t> charge_trips{0};
+  std::atomic<std::uint64_t> charge_fixes_refused{0};  // duplicate / out of order for the charging
   LatencyHistogram queue_wait, solve, store, end_to_end;
 
   void reject(service::EpochRejection r) {

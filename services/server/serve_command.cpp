@@ -57,6 +57,9 @@ void print_summary(const server::ServerSummary& s, bool null_sink) {
       s.rejected_by_reason.c_str(), any ? ")" : "", static_cast<unsigned long long>(s.without_ephemeris),
       static_cast<unsigned long long>(s.published), static_cast<unsigned long long>(s.stored), s.vehicles,
       static_cast<unsigned long long>(s.ephemerides));
+  if (s.charge_trips > 0 || s.charges_stored > 0)
+    std::printf("serve: charges stored %llu, trips closed %llu\n", static_cast<unsigned long long>(s.charges_stored),
+                static_cast<unsigned long long>(s.charge_trips));
   if (s.uncommitted > 0)
     std::printf(
         "serve: %zu fixes were not committed (store failing at shutdown); their vehicles re-send them\n",

@@ -5,11 +5,17 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/charging_settings.hpp"
 #include "common/revised_fixes.hpp"
 #include "common/road_map.hpp"
 #include "common/trench_sections.hpp"
 #include "gnss/rinex/nav_reader.hpp"
 #include "server/fix_record.hpp"
+#include "tolling/store/pg_charge_store.hpp"
+#include "tolling/store/pg_fix_store.hpp"
+#include "tolling/store/sqlite_charge_store.hpp"
+#include "tolling/store/sqlite_fix_store.hpp"
+#include "tolling/store/store_url.hpp"
 
 namespace urbantoll::server {
 namespace {
@@ -52,7 +58,19 @@ DdsContextOptions dds_options(const ServerConfig& cfg, WriterDirectory& writers)
   o.interfaces = cfg.interfaces;
   o.max_vehicles = cfg.max_vehicles;
   o.listener = &writers;
+  o.charges = cfg.charging.enabled();
   return o;
+}
+
+/// The charging of --zones / --tariffs over the road network, once for every shard.
+std::shared_ptr<const charging::ChargingContext> load_charging(const ServerConfig& cfg,
+                                                               std::shared_ptr<const map::RoadNetwork> roads) {
+  if (!cfg.charging.enabled()) return nullptr;
+  std::string summary;
+  auto context = service::load_charging(cfg.charging, std::move(roads), &summary);
+  spdlog::info("serve: charging: {}; degraded {}, bridged {}, trip silence {} s", summary, cfg.charging.degraded,
+               cfg.charging.bridged, cfg.charging.trip_silence_s);
+  return context;
 }
 
 std::shared_ptr<const trench::SectionIndex> load_sections(const ServerConfig& cfg) {
@@ -64,8 +82,8 @@ std::shared_ptr<const trench::SectionIndex> load_sections(const ServerConfig& cf
 }
 
 /// The road network of --roads (with the trench sections, if any), once for every shard.
-std::unique_ptr<map::RoadNetwork> load_roads(const ServerConfig& cfg,
-                                             std::shared_ptr<const trench::SectionIndex> sections) {
+std::shared_ptr<const map::RoadNetwork> load_roads(const ServerConfig& cfg,
+                                                   std::shared_ptr<const trench::SectionIndex> sections) {
   if (cfg.positioning.roads.empty()) return nullptr;
   std::string summary;
   auto roads = service::load_road_network(cfg.positioning.roads, std::move(sections), &summary);
@@ -89,9 +107,9 @@ ProcessingContext processing_context(const ServerConfig& cfg) {
 
 }  // namespace
 
-std::unique_ptr<store::SqliteFixStore> Server::open_store(const ServerConfig& cfg, ServerMetrics& metrics,
-                                                          FixPublisher& publisher) {
-  store::SqliteFixStoreOptions so;
+std::unique_ptr<store::FixStore> Server::open_store(const ServerConfig& cfg, ServerMetrics& metrics,
+                                                    FixPublisher& publisher) {
+  store::WriterOptions<store::FixRecord> so;
   so.max_commit_delay = std::chrono::milliseconds(std::llround(cfg.commit_delay_s * 1000.0));
   so.give_up_after = std::chrono::milliseconds(1000);  // after kShutdownFlush already waited
   // A fix is published once its row is committed: a fix a vehicle receives is stored.
@@ -104,11 +122,47 @@ std::unique_ptr<store::SqliteFixStore> Server::open_store(const ServerConfig& cf
     if (r.epoch_sent_time_s > 0) metrics.end_to_end.observe(wall_clock_s() - r.epoch_sent_time_s);
   };
   so.on_error = [](const std::string& message) { spdlog::error("store: {}", message); };
-  auto s = std::make_unique<store::SqliteFixStore>(cfg.db, std::move(so));
-  const store::StoreSummary& at_open = s->summary_at_open();
-  spdlog::info("store {}: {} fixes of {} vehicles stored before this start", cfg.db, at_open.rows,
-               at_open.vehicles);
+  const std::string shown = store::redact_db_url(cfg.db);
+  store::StoreSummary at_open;
+  std::unique_ptr<store::FixStore> s;
+  if (store::engine_of(cfg.db) == store::Engine::Postgres) {
+    auto pg = std::make_unique<store::PgFixStore>(cfg.db, std::move(so));
+    at_open = pg->summary_at_open();
+    s = std::move(pg);
+  } else {
+    store::SqliteFixStoreOptions lite;
+    lite.max_commit_delay = so.max_commit_delay;
+    lite.give_up_after = so.give_up_after;
+    lite.on_committed = std::move(so.on_committed);
+    lite.on_error = std::move(so.on_error);
+    auto sq = std::make_unique<store::SqliteFixStore>(cfg.db, std::move(lite));
+    at_open = sq->summary_at_open();
+    s = std::move(sq);
+  }
+  spdlog::info("store {}: {} fixes of {} vehicles stored before this start", shown, at_open.rows, at_open.vehicles);
   return s;
+}
+
+std::unique_ptr<store::ChargeStore> Server::open_charge_store(const ServerConfig& cfg, ServerMetrics& metrics,
+                                                              ChargePublisher* publisher) {
+  if (!publisher) return nullptr;
+  store::ChargeStoreOptions co;
+  co.max_commit_delay = std::chrono::milliseconds(std::llround(cfg.commit_delay_s * 1000.0));
+  co.give_up_after = std::chrono::milliseconds(1000);
+  // A charge is published once committed, with its place in the vehicle's hash chain.
+  co.on_committed = [&metrics, publisher](const charging::ChargeRecord& r, bool inserted, double) {
+    if (!inserted) return;  // a re-charged stretch already stored and published
+    metrics.charges_stored[static_cast<std::size_t>(r.evidence)].fetch_add(1, std::memory_order_relaxed);
+    metrics.charged_mm.fetch_add(static_cast<std::uint64_t>(std::llround(r.distance_m * 1000.0)),
+                                 std::memory_order_relaxed);
+    if (r.status != charging::ChargeStatus::Held && r.amount_minor > 0)
+      metrics.charged_minor.fetch_add(static_cast<std::uint64_t>(r.amount_minor), std::memory_order_relaxed);
+    publisher->publish(r);
+  };
+  co.on_error = [](const std::string& message) { spdlog::error("charge store: {}", message); };
+  if (store::engine_of(cfg.db) == store::Engine::Postgres)
+    return std::make_unique<store::PgChargeStore>(cfg.db, std::move(co));
+  return std::make_unique<store::SqliteChargeStore>(cfg.db, std::move(co));
 }
 
 Server::Server(const ServerConfig& cfg)
@@ -117,11 +171,14 @@ Server::Server(const ServerConfig& cfg)
       admission_(cfg.allow_list),
       sections_(load_sections(cfg)),
       roads_(load_roads(cfg, sections_)),
+      charging_(load_charging(cfg, roads_)),
       ctx_(processing_context(cfg)),
       writers_(kEpochTopic),
       dds_(dds_options(cfg, writers_)),
       publisher_(dds_.fix_writer(), metrics_),
-      store_(open_store(cfg, metrics_, publisher_)) {
+      charge_publisher_(charging_ ? std::make_unique<ChargePublisher>(dds_.charge_writer()) : nullptr),
+      store_(open_store(cfg, metrics_, publisher_)),
+      charges_(open_charge_store(cfg, metrics_, charge_publisher_.get())) {
   if (admission_.enabled())
     spdlog::info("serve: allow-list {}: {} vehicles admitted", cfg.allow_list, admission_.size());
   ctx_.sections = sections_.get();
@@ -133,6 +190,8 @@ Server::Server(const ServerConfig& cfg)
   ctx_.ephemerides = &book_;
   ctx_.publisher = &publisher_;
   ctx_.store = store_.get();
+  ctx_.charging = charging_;
+  ctx_.charges = charges_.get();
   ctx_.log = &rejection_log_;
   ctx_.vehicles_tracked = &vehicles_tracked_;
   std::vector<ShardPool::Handler> handlers;
@@ -205,6 +264,10 @@ ServerSummary Server::stop() {
   pool_->drain_and_stop();
   // The workers are gone: their vehicles' held fixes go to the store from here.
   for (const auto& p : processors_) p->release_all_held();
+  for (const auto& p : processors_) p->close_all_trips();
+  if (charges_ && !charges_->flush(kShutdownFlush))
+    spdlog::error("serve: the store did not commit every charge within {} s; giving up on the rest",
+                  std::chrono::duration<double>(kShutdownFlush).count());
   if (!store_->flush(kShutdownFlush))
     spdlog::error("serve: the store did not commit every fix within {} s ({}); giving up on the rest",
                   std::chrono::duration<double>(kShutdownFlush).count(), unhealthy_reason(*store_));
@@ -212,6 +275,9 @@ ServerSummary Server::stop() {
   ServerSummary& s = summary_;
   s.stored = store_->stored();
   s.uncommitted = store_->health().queued;
+  if (charges_) s.charges_stored = charges_->stored();
+  s.charge_trips = metrics_.charge_trips.load();
+  charges_.reset();
   store_.reset();  // stops the writer (rows still failing are given up and counted)
   metrics_.fixes_stored.store(s.stored);
   for (int r = 1; r < kRejectionReasons; ++r) {

@@ -23,7 +23,10 @@
 #include "server/vehicle_allow_list.hpp"
 #include "server/writer_directory.hpp"
 #include "tolling/map/road_network.hpp"
-#include "tolling/store/sqlite_fix_store.hpp"
+#include "server/charge_publisher.hpp"
+#include "tolling/charging/charging_context.hpp"
+#include "tolling/store/charge_store.hpp"
+#include "tolling/store/fix_store.hpp"
 #include "tolling/trench/section_index.hpp"
 
 namespace urbantoll::server {
@@ -34,6 +37,7 @@ struct ServerSummary {
   std::string rejected_by_reason;  // "duplicate=5 bad_range=2", empty when none
   std::size_t vehicles = 0;
   std::size_t uncommitted = 0;     // fixes the store still failed to commit at shutdown
+  std::uint64_t charges_stored = 0, charge_trips = 0;  // --zones
   double null_sink_seconds = 0.0;  // --null-sink: first to last epoch taken
 };
 
@@ -54,8 +58,10 @@ class Server {
   ServerSummary stop();
 
  private:
-  static std::unique_ptr<store::SqliteFixStore> open_store(const ServerConfig& cfg, ServerMetrics& metrics,
-                                                           FixPublisher& publisher);
+  static std::unique_ptr<store::FixStore> open_store(const ServerConfig& cfg, ServerMetrics& metrics,
+                                                     FixPublisher& publisher);
+  static std::unique_ptr<store::ChargeStore> open_charge_store(const ServerConfig& cfg, ServerMetrics& metrics,
+                                                               ChargePublisher* publisher);
   void start_metrics_server();
   std::size_t vehicles() const;
 
@@ -66,12 +72,15 @@ class Server {
   EphemerisBook book_;
   VehicleAdmission admission_;
   std::shared_ptr<const trench::SectionIndex> sections_;  // --trench, or null
-  std::unique_ptr<map::RoadNetwork> roads_;               // --roads, or null; read-only, shared
+  std::shared_ptr<const map::RoadNetwork> roads_;         // --roads, or null; read-only, shared
+  std::shared_ptr<const charging::ChargingContext> charging_;  // --zones, or null
   ProcessingContext ctx_;
   WriterDirectory writers_;
   DdsContext dds_;
   FixPublisher publisher_;
-  std::unique_ptr<store::SqliteFixStore> store_;
+  std::unique_ptr<ChargePublisher> charge_publisher_;  // --zones
+  std::unique_ptr<store::FixStore> store_;
+  std::unique_ptr<store::ChargeStore> charges_;  // --zones; publishes through charge_publisher_
   RejectionLog rejection_log_;
   std::atomic<std::size_t> vehicles_tracked_{0};
   std::vector<std::unique_ptr<EpochProcessor>> processors_;

@@ -34,7 +34,8 @@ std::vector<Opt> make_options() {
       opt<int>(
           "domain", "DDS domain id", [](ServerConfig & c) -> auto& { return c.domain; }),
       opt<std::string>(
-          "db", "SQLite fix store", [](ServerConfig & c) -> auto& { return c.db; }),
+          "db", "Store: a SQLite file (the embedded default) or a postgresql:// URL",
+          [](ServerConfig & c) -> auto& { return c.db; }),
       opt<int>(
           "workers", "Worker threads (vehicles are sharded over them)",
           [](ServerConfig & c) -> auto& { return c.workers; }),
@@ -46,6 +47,9 @@ std::vector<Opt> make_options() {
   const auto positioning = service::positioning_options<ServerConfig>(
       [](ServerConfig& c) -> service::PositioningSettings& { return c.positioning; });
   t.insert(t.end(), positioning.begin(), positioning.end());
+  const auto charging = service::charging_options<ServerConfig>(
+      [](ServerConfig& c) -> service::ChargingSettings& { return c.charging; });
+  t.insert(t.end(), charging.begin(), charging.end());
   const std::vector<Opt> rest = {
       opt<std::string>(
           "profile", "Fast DDS XML profiles file (e.g. deploy/dds/profiles.xml)",
@@ -123,7 +127,14 @@ void validate(const ServerConfig& cfg) {
   if (cfg.queue_capacity < 1) throw std::invalid_argument("queue-capacity must be >= 1");
   if (!(cfg.time_window_s > 0)) throw std::invalid_argument("time-window must be > 0");
   if (!(cfg.idle_timeout_s >= 0)) throw std::invalid_argument("idle-timeout must be >= 0");
-  (void)service::to_pipeline_options(cfg.positioning);  // throws for an unknown mode, a bad weight, ...
+  (void)service::to_pipeline_options(cfg.positioning);
+  if (cfg.charging.enabled()) {
+    (void)service::to_charging_options(cfg.charging);
+    if (cfg.charging.zones.empty() || cfg.charging.tariffs.empty())
+      throw std::invalid_argument("charging needs both --zones and --tariffs");
+    if (cfg.positioning.roads.empty())
+      throw std::invalid_argument("--zones needs --roads: charges follow the matched road path");
+  }  // throws for an unknown mode, a bad weight, ...
   if (cfg.db.empty()) throw std::invalid_argument("db must not be empty");
   if (cfg.max_vehicles < 1 || cfg.max_vehicles > 5000000)
     throw std::invalid_argument("max-vehicles must be in [1, 5000000]");

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/option_table.hpp"
+#include "common/charging_settings.hpp"
 #include "common/positioning_settings.hpp"
 #include "common/split_list.hpp"
 
@@ -18,6 +19,7 @@ struct ServerConfig {
   int metrics_port = 9464;  // 0 = no metrics endpoint
   std::vector<std::string> nav;
   service::PositioningSettings positioning;  // as `urbantoll solve` takes them (mode, mask, weights, ...)
+  service::ChargingSettings charging;        // --zones, --tariffs and their options, as `solve` takes them
   std::string profile;                       // Fast DDS XML profiles file, empty = programmatic QoS
   double duration_s = 0.0;                   // 0 = until SIGINT / SIGTERM
   std::size_t queue_capacity = 20000;        // epochs per shard queue before the reader waits

@@ -62,6 +62,20 @@ int Charger::tick(std::int64_t now_ns, ChargeOutput& out) {
   return closed;
 }
 
+bool Charger::close(const std::string& vehicle_id, ChargeOutput& out) {
+  const auto it = vehicles_.find(vehicle_id);
+  if (it == vehicles_.end() || !it->second->in_trip()) return false;
+  const std::size_t r = out.records.size(), t = out.trips.size();
+  it->second->close(out);
+  count(out, r, t);
+  return true;
+}
+
+void Charger::forget(const std::string& vehicle_id, ChargeOutput& out) {
+  close(vehicle_id, out);
+  vehicles_.erase(vehicle_id);
+}
+
 void Charger::close_all(ChargeOutput& out) {
   const std::size_t r = out.records.size(), t = out.trips.size();
   for (auto& [id, v] : vehicles_) v->close(out);

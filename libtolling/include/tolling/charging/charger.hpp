@@ -36,6 +36,11 @@ class Charger {
   int tick(std::int64_t now_ns, ChargeOutput& out);
   /// Closes every open trip (end of data).
   void close_all(ChargeOutput& out);
+  /// Closes the vehicle's open trip, if any (the server's own silence clock: replayed data's fix
+  /// times are no clock); true when one closed.
+  bool close(const std::string& vehicle, ChargeOutput& out);
+  /// Closes its trip and drops the vehicle's state, daily totals included (an evicted vehicle).
+  void forget(const std::string& vehicle, ChargeOutput& out);
 
   const ChargerCounters& counters() const { return counters_; }
   std::size_t vehicles() const { return vehicles_.size(); }
