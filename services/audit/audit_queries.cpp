@@ -59,7 +59,11 @@ std::vector<Share> shares(const std::array<Enum, N>& names, const std::map<std::
   for (const Enum e : names) {
     Share s;
     s.name = charging::to_string(e);
-    if (const auto it = found.find(s.name); it != found.end()) s = it->second;
+    if (const auto it = found.find(s.name); it != found.end()) {
+      s.records = it->second.records;
+      s.distance_m = it->second.distance_m;
+      s.amount_minor = it->second.amount_minor;
+    }
     s.distance_share = group.distance_m > 0.0 ? s.distance_m / group.distance_m : 0.0;
     s.amount_share = group.amount_minor != 0
                          ? static_cast<double>(s.amount_minor) / static_cast<double>(group.amount_minor)

@@ -127,8 +127,8 @@ class Page {
   std::string render() {
     fit();
     std::ostringstream svg;
-    svg << "<svg id=\"map\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << opt_.width_px << "\" height=\""
-        << opt_.height_px << "\" viewBox=\"0 0 " << opt_.width_px << ' ' << opt_.height_px << "\">\n"
+    svg << "<svg id=\"map\" width=\"" << opt_.width_px << "\" height=\"" << opt_.height_px
+        << "\" viewBox=\"0 0 " << opt_.width_px << ' ' << opt_.height_px << "\">\n"
         << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
     zones(svg);
     roads(svg);
@@ -151,26 +151,31 @@ class Page {
     canvas_.fit(opt_.width_px, opt_.height_px);
   }
 
+  /// SVG path data of closed rings (lon/lat degrees).
+  std::string ring_path(const zones::Zone::Ring& ring) const {
+    std::string d;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      d += i == 0 ? 'M' : 'L';
+      d += canvas_.xy({ring[i].y(), ring[i].x()});
+    }
+    d += 'Z';
+    return d;
+  }
+
   void zones(std::ostringstream& svg) const {
     svg << "<g id=\"zone-boundary\">\n";
     for (const auto& z : in_.zones) {
       std::string d;
       for (const auto& p : z.polygons) {
-        for (const auto* ring : [&] {
-               std::vector<const zones::Zone::Ring*> rings{&p.outer};
-               for (const auto& h : p.holes) rings.push_back(&h);
-               return rings;
-             }()) {
-          for (std::size_t i = 0; i < ring->size(); ++i)
-            d += (i == 0 ? "M" : "L") + canvas_.xy({(*ring)[i].y(), (*ring)[i].x()});
-          d += "Z";
-        }
+        d += ring_path(p.outer);
+        for (const auto& hole : p.holes) d += ring_path(hole);
       }
       svg << "<path class=\"zone\" data-zone=\"" << html_escape(z.id) << "\" d=\"" << d
           << "\" fill=\"#0050ff\" fill-opacity=\"0.06\" fill-rule=\"evenodd\" stroke=\"#0050ff\" "
              "stroke-width=\"4\"><title>zone "
-          << html_escape(z.id) << (z.name.empty() ? "" : " (" + html_escape(z.name) + ")")
-          << "</title></path>\n";
+          << html_escape(z.id);
+      if (!z.name.empty()) svg << " (" << html_escape(z.name) << ")";
+      svg << "</title></path>\n";
     }
     svg << "</g>\n";
   }

@@ -95,7 +95,7 @@ TEST(TripReport, MatchedPathFromTheRoadMapAndRoadsNearTheTrip) {
   EXPECT_EQ(count(html, "<polyline class=\"path-piece\" data-segment=\"w1:0\""), 2u);
   // The first piece runs from 20 m to 120 m along w1:0: 100 m at the drawn scale.
   const std::regex piece(
-      R"re(<polyline class="path-piece" data-segment="w1:0" points="([0-9.]+),([0-9.]+) ([0-9.]+),([0-9.]+) ")re");
+      R"re(<polyline class="path-piece" data-segment="w1:0" points="(-?[0-9.]+),(-?[0-9.]+) (-?[0-9.]+),(-?[0-9.]+) ")re");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(html, m, piece));
   const std::regex scale(R"(Scale: ([0-9.]+) m per pixel)");
