@@ -18,6 +18,7 @@ domain=67
 server_test_scratch  # $work, $server_pid, $port; cleaned up on exit
 
 "$bin/urbantoll" sim --city "$osm" --systems G --nav "$nav" --duration 90 --vehicles 2 --seed 3 \
+  --start 2010-07-01T09:00:00 \
   --out "$work/sim" --quiet
 charging=(--mode track --roads "$osm" --zones "$zones" --tariffs "$tariff")
 
