@@ -103,6 +103,8 @@ std::string fresh_sqlite(int rep) {
 std::string fresh_pg(const std::string& server_url, int rep) {
   const std::string name = "bench_" + std::to_string(rep);
   PGconn* c = PQconnectdb(server_url.c_str());
+  PQsetNoticeProcessor(
+      c, [](void*, const char*) {}, nullptr);
   PQclear(PQexec(c, ("DROP DATABASE IF EXISTS " + name).c_str()));
   PGresult* r = PQexec(c, ("CREATE DATABASE " + name).c_str());
   const bool ok = PQresultStatus(r) == PGRES_COMMAND_OK;
@@ -117,14 +119,21 @@ std::string fresh_pg(const std::string& server_url, int rep) {
 }
 
 void report(const char* what, int rows, const std::vector<double>& rates) {
-  std::printf("%-18s %7d rows  median %9.0f rows/s  (runs:", what, rows, median(rates));
+  std::printf("%-24s %7d rows  median %9.0f rows/s  (runs:", what, rows, median(rates));
   for (double r : rates) std::printf(" %.0f", r);
   std::printf(")\n");
 }
 
 void bench(const Args& a, bool pg) {
-  std::vector<double> fixes, charges;
+  std::vector<double> fixes, charges, fixes_values;
   for (int rep = 0; rep < a.reps; ++rep) {
+    if (pg)  // the other PostgreSQL write method, for comparison (a database of its own)
+      fixes_values.push_back(run<store::FixStore>(
+          [&] {
+            return std::make_unique<store::PgFixStore>(
+                fresh_pg(a.pg, a.reps + rep), store::PgFixStoreOptions{}, store::PgWriteMethod::Values);
+          },
+          a.fixes, [&](store::FixStore& s, int i) { s.append(fix(i, a.vehicles)); }));
     const std::string db = pg ? fresh_pg(a.pg, rep) : fresh_sqlite(rep);
     fixes.push_back(run<store::FixStore>(
         [&]() -> std::unique_ptr<store::FixStore> {
@@ -141,6 +150,7 @@ void bench(const Args& a, bool pg) {
     if (!pg) fresh_sqlite(rep);  // removes the files
   }
   report(pg ? "postgres fixes" : "sqlite fixes", a.fixes, fixes);
+  if (pg) report("postgres fixes (VALUES)", a.fixes, fixes_values);
   report(pg ? "postgres charges" : "sqlite charges", a.charges, charges);
 }
 

@@ -365,6 +365,50 @@ TEST(PgFixStore, StoresOnceAndGivesTheStoredRowOfADuplicate) {
   EXPECT_EQ(rows[1].road, "");
 }
 
+TEST(PgFixStore, CopyKeepsTabsNewlinesAndBackslashesInText) {
+  const std::string url = test::shared_pg_server().create_database();
+  FixRecord odd = fix("veh\t1", 5);
+  odd.excluded = "a\tb\\c\nd\\N";
+  odd.status = "\\N";  // the text, not NULL
+  {
+    PgFixStore store(url);
+    store.append(odd);
+    ASSERT_TRUE(store.flush(10s));
+  }
+  const auto rows = open_reader(url)->fixes(odd.vehicle, 0, 10);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].excluded, odd.excluded);
+  EXPECT_EQ(rows[0].status, odd.status);
+  EXPECT_EQ(rows[0].road, "");  // NULL
+}
+
+TEST(PgFixStore, ValuesMethodStoresOnceToo) {
+  const std::string url = test::shared_pg_server().create_database();
+  std::mutex m;
+  std::vector<std::pair<FixRecord, bool>> seen;
+  PgFixStoreOptions o;
+  o.on_committed = [&](const FixRecord& r, bool inserted, double) {
+    std::lock_guard lock(m);
+    seen.emplace_back(r, inserted);
+  };
+  PgFixStore store(url, o, PgWriteMethod::Values);
+  store.append(fix("v", 1000));
+  FixRecord again = fix("v", 1000);
+  again.seq = 77;
+  store.append(again);
+  ASSERT_TRUE(store.flush(10s));
+  store.append(again);
+  store.append(fix("v", 3000));
+  ASSERT_TRUE(store.flush(10s));
+  EXPECT_EQ(store.stored(), 2u);
+  EXPECT_EQ(store.duplicates(), 2u);
+  ASSERT_EQ(seen.size(), 4u);
+  EXPECT_FALSE(seen[1].second);
+  EXPECT_FALSE(seen[2].second);
+  EXPECT_EQ(seen[2].first.seq, fix("v", 1000).seq);
+  EXPECT_TRUE(seen[3].second);
+}
+
 TEST(PgFixStore, ReconnectsAfterTheConnectionIsLost) {
   const std::string url = test::shared_pg_server().create_database();
   PgFixStoreOptions o;

@@ -24,16 +24,54 @@ std::string insert_sql(int rows) {
          " ON CONFLICT (vehicle, time_ns) DO NOTHING RETURNING vehicle, time_ns";
 }
 
+// COPY text format: tab-separated, \\N for NULL, backslash escapes in text.
+void copy_text(std::string& out, const std::string& s) {
+  for (const char c : s) {
+    switch (c) {
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        out += c;
+    }
+  }
+}
+
+void copy_row(std::string& out, const FixRecord& r) {
+  PgParams p;
+  add_fix_params(p, r);
+  const std::vector<const char*> values = p.pointers();
+  for (std::size_t c = 0; c < values.size(); ++c) {
+    if (c) out += '\t';
+    if (values[c])
+      copy_text(out, values[c]);
+    else
+      out += "\\N";
+  }
+  out += '\n';
+}
+
 }  // namespace
 
 struct PgFixStore::Impl {
+  PgWriteMethod method;
   PgSession session;
   StoreSummary summary;
   std::map<int, std::string> insert_sql_by_rows;  // writer-only cache
   BatchWriter<FixRecord> writer;
 
-  Impl(const std::string& url, PgFixStoreOptions options)
-      : session(url, "urbantoll-fixes"),
+  Impl(const std::string& url, PgFixStoreOptions options, PgWriteMethod m)
+      : method(m),
+        session(url, "urbantoll-fixes"),
         writer(session.where(), std::move(options),
                [this](auto& batch, bool want, auto& existing, std::string& err) {
                  return write(batch, want, existing, err);
@@ -74,6 +112,52 @@ struct PgFixStore::Impl {
     return true;
   }
 
+  // COPY of batch[firsts] into a temporary table, then one INSERT ... SELECT for all of them.
+  bool copy_rows(BatchWriter<FixRecord>::Batch& batch, const std::vector<std::size_t>& firsts,
+                 std::string& error) {
+    PGconn* c = session.get();
+    if (!pg_exec(
+            c,
+            "CREATE TEMP TABLE IF NOT EXISTS fixes_in (LIKE fixes INCLUDING DEFAULTS) ON COMMIT DELETE ROWS",
+            session.where(), error))
+      return false;
+    PgResult copy(PQexec(c, (std::string("COPY fixes_in(") + kFixColumns + ") FROM STDIN").c_str()));
+    if (PQresultStatus(copy.get()) != PGRES_COPY_IN) {
+      error = session.where() + ": COPY: " + (copy ? PQresultErrorMessage(copy.get()) : PQerrorMessage(c));
+      return false;
+    }
+    std::string data;
+    std::map<Key, std::size_t> index;
+    for (const std::size_t i : firsts) {
+      copy_row(data, batch[i].record);
+      index.emplace(Key{batch[i].record.vehicle, batch[i].record.time_ns}, i);
+    }
+    if (PQputCopyData(c, data.data(), static_cast<int>(data.size())) != 1 || PQputCopyEnd(c, nullptr) != 1) {
+      error = session.where() + ": COPY: " + PQerrorMessage(c);
+      return false;
+    }
+    for (PgResult r(PQgetResult(c)); r; r.reset(PQgetResult(c))) {
+      if (PQresultStatus(r.get()) != PGRES_COMMAND_OK) {
+        error = session.where() + ": COPY: " + PQresultErrorMessage(r.get());
+        while (PgResult(PQgetResult(c))) {
+        }
+        return false;
+      }
+    }
+    PgResult res =
+        pg_exec(c,
+                std::string("INSERT INTO fixes(") + kFixColumns + ") SELECT " + kFixColumns +
+                    " FROM fixes_in ON CONFLICT (vehicle, time_ns) DO NOTHING RETURNING vehicle, time_ns",
+                session.where(), error);
+    if (!res) return false;
+    for (int row = 0; row < PQntuples(res.get()); ++row) {
+      const std::string vehicle = pg_text(res.get(), row, 0);
+      if (auto it = index.find(Key{vehicle, pg_int(res.get(), row, 1)}); it != index.end())
+        batch[it->second].inserted = true;
+    }
+    return true;
+  }
+
   bool read_stored(const FixRecord& appended, FixRecord& stored, std::string& error) {
     PgParams params;
     params.add(appended.vehicle);
@@ -105,7 +189,10 @@ struct PgFixStore::Impl {
     std::vector<FixRecord> stored_of(want_existing ? batch.size() : 0);
     const bool ok = session.transaction(
         [&](std::string& err) {
-          for (std::size_t b = 0; b < firsts.size(); b += kRowsPerStatement)
+          if (method == PgWriteMethod::Copy && !firsts.empty() && !copy_rows(batch, firsts, err))
+            return false;
+          for (std::size_t b = 0; method == PgWriteMethod::Values && b < firsts.size();
+               b += kRowsPerStatement)
             if (!insert_chunk(batch, firsts, b, std::min(firsts.size(), b + kRowsPerStatement), err))
               return false;
           if (!want_existing) return true;
@@ -126,8 +213,8 @@ struct PgFixStore::Impl {
   }
 };
 
-PgFixStore::PgFixStore(const std::string& url, PgFixStoreOptions options)
-    : impl_(std::make_unique<Impl>(url, std::move(options))) {}
+PgFixStore::PgFixStore(const std::string& url, PgFixStoreOptions options, PgWriteMethod method)
+    : impl_(std::make_unique<Impl>(url, std::move(options), method)) {}
 PgFixStore::~PgFixStore() { impl_->writer.stop(); }
 
 std::uint64_t PgFixStore::append(FixRecord record) { return impl_->writer.append(std::move(record)); }

@@ -12,11 +12,18 @@ namespace urbantoll::store {
 
 using PgFixStoreOptions = WriterOptions<FixRecord>;
 
+/// How a batch reaches the table (docs/store.md has the measured rates of both):
+///  - Copy: COPY into a temporary table, then INSERT ... SELECT ... ON CONFLICT DO NOTHING
+///    RETURNING (the default: the faster one);
+///  - Values: multi-row INSERT ... VALUES ... ON CONFLICT DO NOTHING RETURNING, 1000 rows each.
+enum class PgWriteMethod { Copy, Values };
+
 class PgFixStore final : public FixStore {
  public:
   /// Connects to `url` (postgresql://user@host:port/db?..., as PQconnectdb takes it), creates or
   /// migrates the schema; throws std::runtime_error naming the URL without its password.
-  explicit PgFixStore(const std::string& url, PgFixStoreOptions options = {});
+  explicit PgFixStore(const std::string& url, PgFixStoreOptions options = {},
+                      PgWriteMethod method = PgWriteMethod::Copy);
   ~PgFixStore() override;  // flushes (bounded by give_up_after), stops the writer
   PgFixStore(const PgFixStore&) = delete;
   PgFixStore& operator=(const PgFixStore&) = delete;
