@@ -12,7 +12,7 @@
 namespace urbantoll::store {
 
 /// Asynchronous charge sink. append() from any thread; the store assigns chain_index, prev_hash
-/// and hash (SHA-256 over prev_hash and the record's canonical text, docs/tolling.md "Hash
+/// and hash (SHA-256 over prev_hash and the record's canonical text, docs/store.md "Hash
 /// chain") in append order per vehicle, continuing the chain already stored. A record whose
 /// (vehicle, trip, zone, start_ns, band, evidence) is already stored is not written again (a
 /// re-run of the same data, a server restart re-charging a trip): idempotent.
