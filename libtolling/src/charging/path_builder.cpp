@@ -94,6 +94,12 @@ PathStep PathBuilder::join(const ChargeFix& fix, double dt_s) {
     return step;
   }
   const double length_m = path_length_m(*path);
+  const double hop_m = (network_.point_en(to.key, to.along_m) - network_.point_en(position_.key, position_.along_m)).norm();
+  if (hop_m <= options_.detour_max_hop_m && length_m > hop_m + options_.detour_slack_m) {
+    ++detours_;  // noise behind the vehicle or past a junction (ChargingOptions::detour_max_hop_m)
+    anchor(fix);
+    return step;
+  }
   if (bridged && length_m > options_.bridge_max_m) {
     step.gap = gap(fix, "too_far", length_m);
     anchor(fix);

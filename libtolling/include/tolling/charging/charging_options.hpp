@@ -46,6 +46,17 @@ struct ChargingOptions {
   /// minutes at 1 Hz would be charged as driving. The vehicle's charged position advances only
   /// once it is this far from it; at most this much is lost per stop, in the driver's favour.
   double stationary_deadband_m = 3.0;
+  /// A hop between consecutive matched positions at most this long (straight line) whose forward
+  /// network route is longer than the hop plus detour_slack_m is noise, not driving: a stopped
+  /// vehicle's fix falling a metre behind on a one-way street or a roundabout (the forward route
+  /// to it is the whole loop: 70 m charged per jitter), a junction fix labelled just past the exit
+  /// taken next. The position moves to the new fix uncharged: at most this much lost per event, in
+  /// the driver's favour. 20 m: above the along-track noise of a matched fix (a few metres), below
+  /// the shortest loop a vehicle can drive (a mini-roundabout's ~40 m), and 1 s of driving at 72 km/h.
+  double detour_max_hop_m = 20.0;
+  /// Route length beyond the hop that marks the detour as noise. 30 m: a junction's geometry makes
+  /// the real path up to ~10 m longer than the chord between two fixes; a loop adds ~40 m or more.
+  double detour_slack_m = 30.0;
 
   // Evidence thresholds: a fix is good when it meets all four (docs/tolling-charging.md).
   /// Largest horizontal protection level [m]. 25 m: above it a fix cannot tell neighbouring parallel

@@ -43,6 +43,8 @@ class PathBuilder {
   PathStep add(const ChargeFix& fix);
   /// Forgets the path's end (a new trip): the next matched fix starts afresh.
   void reset();
+  /// Hops taken as noise so far (ChargingOptions::detour_max_hop_m): re-anchored, not charged.
+  std::uint64_t detours() const { return detours_; }
 
  private:
   PathStep join(const ChargeFix& fix, double dt_s);
@@ -56,6 +58,7 @@ class PathBuilder {
   ChargeFix last_;               // the last matched fix (times, evidence)
   int skipped_ = 0;              // fixes without a matched position since last_
   std::uint64_t steps_ = 0;
+  std::uint64_t detours_ = 0;
 };
 
 }  // namespace urbantoll::charging
