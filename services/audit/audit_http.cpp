@@ -136,7 +136,7 @@ void AuditHttpServer::routes() {
         res.set_content(render_trip_report(e, report_inputs_, options_.report), "text/html; charset=utf-8");
       });
   const auto refuse = [](const httplib::Request&, httplib::Response& res) {
-    res.set_header("Allow", "GET");
+    if (!res.has_header("Allow")) res.set_header("Allow", "GET");
     send_error(res, 405, "read-only API: GET only");
   };
   http_->Post(".*", refuse);
@@ -144,10 +144,13 @@ void AuditHttpServer::routes() {
   http_->Patch(".*", refuse);
   http_->Delete(".*", refuse);
   http_->Options(".*", refuse);
-  http_->set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+  // Also where httplib refuses a request before routing (a POST without Content-Length is its 400):
+  // whatever else is wrong with it, a method other than GET is not allowed here.
+  http_->set_error_handler([refuse](const httplib::Request& req, httplib::Response& res) {
+    if (req.method != "GET" && req.method != "HEAD") return refuse(req, res);
     if (res.body.empty())
       send_error(res, res.status,
-                 res.status == 404 ? "no such endpoint: " + req.path.substr(0, 128) : "error");
+                 res.status == 404 ? "no such endpoint: " + req.path.substr(0, 128) : "bad request");
   });
 }
 

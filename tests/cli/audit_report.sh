@@ -9,7 +9,7 @@
 set -euo pipefail
 bin=$1
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+trap '[ -n "${AUDIT_KEEP:-}" ] && cp -r "$work" "$AUDIT_KEEP"; rm -rf "$work"' EXIT
 fail() { echo "audit_report: FAIL: $*" >&2; exit 1; }
 # shellcheck source=lib_audit.sh.inc
 source "$(dirname "$0")/lib_audit.sh.inc"
