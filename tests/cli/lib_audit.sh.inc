@@ -1,6 +1,6 @@
 # Shared by the audit tests (audit_report.sh, audit_http.sh): a known trip written into a SQLite
 # store with the store's schema (version 4: fixes and charges, charges chained by SHA-256 as
-# docs/store.md "Hash chain" says), plus the street (OSM) and zone (GeoJSON) it runs through.
+# tolling/store/hash_chain.hpp specifies), plus the street (OSM) and zone (GeoJSON) it runs through.
 #
 # The street: way 100 along latitude 51.5 from lon -0.1005 to -0.0955 (3 segments), a side street
 # (way 200) across it at lon -0.098. Vehicle car-1 drives east, one fix per second 1e-4 degrees
