@@ -66,6 +66,9 @@ from concurrent.futures import ThreadPoolExecutor
 NAV = "rtklib-static-2005/brdc1820.10n"
 CITY = "osm-london-st-georges/st_georges_cycletrack.osm"
 ZONES = "zones/london-ccz/london-ccz.json"
+# The fleet drives on a weekday morning inside the example tariff's charging hours (07:00-18:00
+# London time; 2010-07-01, a Thursday, is the navigation file's day): outside them nothing is charged.
+START = "2010-07-01T08:00:00"
 TARIFFS = "deploy/examples/london-ccz-tariff.json"  # relative to the repository
 SEEDS = "101,102,103"
 # Elephant and Castle southern arm to Newington Butts, centre line 11-30 m outside the zone
@@ -89,6 +92,10 @@ OUTSIDE_DURATION_S = 300  # enough to drive either route (< 250 m) and stay park
 CONFIGS = {
     "track": ["--mode", "track"],
     "track+trench": ["--mode", "track", "--trench", "@sections"],
+    # The distance as measured: degraded metres billed in full (the default policy, lower_bound,
+    # deducts each degraded record's end uncertainties: a bound, not an estimate).
+    "track/measured": ["--mode", "track", "--degraded", "charge"],
+    "track+trench/measured": ["--mode", "track", "--trench", "@sections", "--degraded", "charge"],
 }
 SMALL_INSIDE_M = 50.0  # below this a 1 % target is a few decimetres (reported separately)
 NODE_ROUND_M = 0.1  # map_matching_eval's node identity: end points rounded to 0.1 m
@@ -570,7 +577,7 @@ def simulate(a, name, seed, vehicles, duration, route):
         return run_dir, None
     cmd = [f"{a.bin}/urbantoll", "sim", "--city", os.path.join(a.data, CITY), "--nav",
            os.path.join(a.data, NAV), "--systems", "G", "--duration", str(duration), "--vehicles",
-           str(vehicles), "--seed", str(seed), "--out", run_dir, "--quiet"]
+           str(vehicles), "--seed", str(seed), "--start", START, "--out", run_dir, "--quiet"]
     if route:
         cmd += ["--route", route]
     t0 = time.monotonic()
@@ -624,7 +631,7 @@ def write_truth_charges(path, runs):
 # --- the system -----------------------------------------------------------------------------
 
 def solve_run(a, run_dir, config, sections):
-    out = os.path.join(a.out, "solve", config.replace("+", "_"), os.path.basename(run_dir))
+    out = os.path.join(a.out, "solve", config.replace("+", "_").replace("/", "-"), os.path.basename(run_dir))
     charges = os.path.join(out, "charges.csv")
     if os.path.exists(charges):
         return charges

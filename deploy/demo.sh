@@ -108,7 +108,7 @@ sim_out=$tolling/random-s$seed  # bench/tolling_eval.py's run folder: it reuses 
 rm -rf "$tolling"
 echo "== urbantoll sim: $fleet vehicles x 300 s on London St George's (GPS), across the CCZ boundary"
 "$bin/urbantoll" sim --city "$london" --nav "$gps_nav" --systems G --duration 300 --vehicles "$fleet" \
-  --seed "$seed" --out "$sim_out" --quiet
+  --seed "$seed" --start 2010-07-01T08:00:00 --out "$sim_out" --quiet
 "$bin/urbantoll" trench derive --city "$london" --out "$tolling/sections.geojson" 2> "$out/trench-derive.log"
 ldb=$out/london-demo.db
 rm -f "$ldb" "$ldb-wal" "$ldb-shm"

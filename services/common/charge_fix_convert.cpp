@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gnss/core/constants.hpp"
+#include "gnss/frames/frames.hpp"
 
 namespace urbantoll::service {
 
@@ -28,6 +29,13 @@ charging::ChargeFix to_charge_fix(const gnss::Fix& f, std::uint64_t seq) {
   c.hpl_m = checked ? f.hpl_m : 0.0;
   c.nsat = f.satellites_used;
   c.trench_los = f.trench.state == gnss::TrenchState::Applied ? f.trench.los : -1;
+  if (c.valid && f.mode == gnss::SolveMode::Track) {
+    const Eigen::Vector3d v =
+        gnss::ecef_to_enu_rotation(f.geodetic.lat_rad, f.geodetic.lon_rad) * f.velocity_mps;
+    c.speed_mps = std::hypot(v.x(), v.y());
+    c.vel_e_mps = v.x();
+    c.vel_n_mps = v.y();
+  }
   return c;
 }
 

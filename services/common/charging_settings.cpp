@@ -25,10 +25,10 @@ charging::ChargingOptions to_charging_options(const ChargingSettings& s) {
   return o;
 }
 
-std::shared_ptr<const charging::ChargingContext> load_charging(const ChargingSettings& s,
-                                                               std::shared_ptr<const map::RoadNetwork> network,
-                                                               std::string* summary) {
-  if (s.zones.empty() || s.tariffs.empty()) throw std::invalid_argument("charging needs both --zones and --tariffs");
+std::shared_ptr<const charging::ChargingContext> load_charging(
+    const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network, std::string* summary) {
+  if (s.zones.empty() || s.tariffs.empty())
+    throw std::invalid_argument("charging needs both --zones and --tariffs");
   if (!network) throw std::invalid_argument("--zones needs --roads: charges follow the matched road path");
   const charging::ChargingOptions options = to_charging_options(s);
   const zones::ZoneSet zone_set = zones::ZoneSet::load(s.zones);
@@ -40,8 +40,8 @@ std::shared_ptr<const charging::ChargingContext> load_charging(const ChargingSet
     std::string missing;
     for (const auto& id : tariff->zone_ids())
       if (!have.count(id)) missing += (missing.empty() ? "" : ", ") + id;
-    *summary = s.zones + ": " + std::to_string(zone_set.zones().size()) + " zones; tariff " + s.tariffs + " (" +
-               tariff->currency() + ")";
+    *summary = s.zones + ": " + std::to_string(zone_set.zones().size()) + " zones; tariff " + s.tariffs +
+               " (" + tariff->currency() + ")";
     if (!missing.empty()) *summary += "; tariff zones not in the zones file (never charged): " + missing;
   }
   return context;

@@ -36,9 +36,9 @@ charging::ChargingOptions to_charging_options(const ChargingSettings& s);
 /// follows the matched road path: --roads is required), and the files' own located errors.
 /// `summary` (optional) gets one line for the log: zones, tariff, and tariff zones the zones file
 /// lacks.
-std::shared_ptr<const charging::ChargingContext> load_charging(const ChargingSettings& s,
-                                                               std::shared_ptr<const map::RoadNetwork> network,
-                                                               std::string* summary = nullptr);
+std::shared_ptr<const charging::ChargingContext> load_charging(
+    const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network,
+    std::string* summary = nullptr);
 
 template <class Config, class Access>
 std::vector<Option<Config>> charging_options(Access access) {
@@ -47,12 +47,14 @@ std::vector<Option<Config>> charging_options(Access access) {
     return [ access, member ](Config & c) -> auto& { return access(c).*member; };
   };
   return {
-      option<Config, std::string>("zones", "Charging zones (GeoJSON polygons, Berlin LEZ JSON); needs --roads",
-                                  field(&S::zones)),
-      option<Config, std::string>("tariffs", "Tariff JSON (docs/tolling.md); with --zones", field(&S::tariffs)),
+      option<Config, std::string>(
+          "zones", "Charging zones (GeoJSON polygons, Berlin LEZ JSON); needs --roads", field(&S::zones)),
+      option<Config, std::string>("tariffs", "Tariff JSON (docs/tolling.md); with --zones",
+                                  field(&S::tariffs)),
       option<Config, double>("trip-silence", "With --zones: a trip closes after this silence [s]",
                              field(&S::trip_silence_s)),
-      option<Config, double>("bridge-max-s", "With --zones: gaps up to this long [s] are bridged along the network",
+      option<Config, double>("bridge-max-s",
+                             "With --zones: gaps up to this long [s] are bridged along the network",
                              field(&S::bridge_max_s)),
       option<Config, double>("bridge-max-m", "With --zones: gaps up to this network distance [m] are bridged",
                              field(&S::bridge_max_m)),
@@ -63,7 +65,8 @@ std::vector<Option<Config>> charging_options(Access access) {
                              field(&S::min_road_margin)),
       option<Config, int>("evidence-min-nsat", "With --zones: good evidence needs this many satellites used",
                           field(&S::min_nsat)),
-      option<Config, int>("evidence-min-los", "With --zones: good evidence needs this many trench LOS satellites (0 = off)",
+      option<Config, int>("evidence-min-los",
+                          "With --zones: good evidence needs this many trench LOS satellites (0 = off)",
                           field(&S::min_trench_los)),
       option<Config, std::string>("degraded", "With --zones: degraded metres: charge | lower_bound | hold",
                                   field(&S::degraded)),

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "charging_fixtures.hpp"
@@ -203,6 +204,43 @@ TEST(ChargingPath, StandingJitterIsNotDriven) {
   // vehicle moves off to 80 m.
   EXPECT_NEAR(r.length(Evidence::Good), 80.0 - 48.8, 1e-9);
   EXPECT_EQ(r.pieces.size(), 1u);
+}
+
+// A 2-vehicle London run was charged 934 m for 706 m driven: stopped on a roundabout, each fix a
+// metre behind the last was reached forwards, round the whole loop (ChargingOptions::detour_max_hop_m).
+TEST(ChargingPath, JitterBehindOnARoundaboutIsNotALoop) {
+  const RoadNetwork net(urbantoll::test::one_way_ring(15.0));  // a 60 m loop
+  const PolygonZones zones({PolygonZones::box(-10.0, -10.0, 30.0, 30.0)});
+  std::vector<ChargeFix> fixes;
+  for (int i = 0; i < 60; ++i)  // stopped at 8 m, +-1.5 m
+    fixes.push_back(fix_on(net, "ring:0", 8.0 + ((i * 7) % 5 - 2) * 0.75, kT0 + i * kSecond_ns));
+  fixes.push_back(fix_on(net, "ring:1", 5.0, kT0 + 61 * kSecond_ns));  // drives on round the corner
+  const Driven r = run(net, zones, fixes);
+  EXPECT_TRUE(r.gaps.empty());
+  // From where the last jitter left it (6.5 .. 9.5 m on ring:0) to 5 m on ring:1: under 15 m.
+  EXPECT_LT(r.length(Evidence::Good), 15.0);
+  EXPECT_GT(r.length(Evidence::Good), 9.0);
+  ChargingOptions off;
+  off.detour_max_hop_m = 0.0;  // the rule off: loops charged, the test can fail
+  EXPECT_GT(run(net, zones, fixes, off).length(Evidence::Good), 500.0);
+}
+
+// A parked vehicle's matched position wanders +-2.5 m, beyond the deadband: with the tracking
+// filter's speed (below ChargingOptions::stopped_speed_mps) the wander is not driven.
+TEST(ChargingPath, StoppedSpeedHoldsAWanderingPosition) {
+  const RoadNetwork net(urbantoll::test::straight_road(10, 100.0));
+  const PolygonZones zones({PolygonZones::box(0.0, -40.0, 1000.0, 40.0)});
+  std::vector<ChargeFix> fixes;
+  for (int i = 0; i < 100; ++i) {
+    fixes.push_back(fix_on(net, "line:2", 50.0 + ((i * 7) % 5 - 2) * 1.25, kT0 + i * kSecond_ns));
+    fixes.back().speed_mps = 0.1;
+  }
+  fixes.push_back(fix_on(net, "line:2", 90.0, kT0 + 101 * kSecond_ns));
+  fixes.back().speed_mps = 8.0;
+  const Driven held = run(net, zones, fixes);
+  EXPECT_NEAR(held.length(Evidence::Good), 90.0 - fixes.front().along_m, 1e-9);
+  for (auto& f : fixes) f.speed_mps = std::numeric_limits<double>::quiet_NaN();  // speed unknown
+  EXPECT_GT(run(net, zones, fixes).length(Evidence::Good), 100.0) << "the wander, charged without a speed";
 }
 
 TEST(ChargingPath, DegradedEvidenceAndCriteria) {

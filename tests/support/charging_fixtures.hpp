@@ -48,6 +48,20 @@ inline map::CityMap straight_road(int n, double step_m) {
   return m;
 }
 
+/// A one-way square loop of side `side_m` (a roundabout): "ring:0".."ring:3", east, north, west,
+/// south from (0, 0).
+inline map::CityMap one_way_ring(double side_m) {
+  map::CityMap m;
+  m.origin = {51.5 * kDegRad, -0.1 * kDegRad, 45.0};
+  for (const auto& p : {Eigen::Vector2d(0, 0), Eigen::Vector2d(side_m, 0), Eigen::Vector2d(side_m, side_m),
+                        Eigen::Vector2d(0, side_m)})
+    m.nodes.push_back({0, p});
+  for (std::uint32_t k = 0; k < 4; ++k)
+    m.segments.push_back(road(m, "ring:" + std::to_string(k), k, (k + 1) % 4, true));
+  map::build_segments_at_node(m);
+  return m;
+}
+
 /// An n x n grid of nodes `step_m` apart (node i*n+j at east i*step, north j*step); streets
 /// "h:<j>:<i>" east from (i, j) and "v:<i>:<j>" north from (i, j); the ids in `oneway` are one-way.
 inline map::CityMap grid_map(int n, double step_m, const std::vector<std::string>& oneway = {}) {

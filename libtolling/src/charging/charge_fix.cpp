@@ -2,6 +2,8 @@
 // looked up in the network.
 #include "tolling/charging/charge_fix.hpp"
 
+#include <cmath>
+
 namespace urbantoll::charging {
 
 ChargeFix charge_fix_from(const store::FixRecord& record, const map::RoadNetwork& network,
@@ -18,6 +20,11 @@ ChargeFix charge_fix_from(const store::FixRecord& record, const map::RoadNetwork
   f.hpl_m = record.hpl;
   f.road_margin = record.road_margin;
   f.nsat = record.nsat;
+  if (f.valid && record.mode == "track") {
+    f.speed_mps = std::hypot(record.vel_e, record.vel_n);
+    f.vel_e_mps = record.vel_e;
+    f.vel_n_mps = record.vel_n;
+  }
   FixConversion result = FixConversion::Unmatched;
   if (!record.segment.empty()) {
     f.segment = network.key_of(record.segment);

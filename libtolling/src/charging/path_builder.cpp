@@ -75,7 +75,9 @@ PathStep PathBuilder::join(const ChargeFix& fix, double dt_s) {
   const bool bridged = skipped_ > 0 || dt_s > options_.max_fix_interval_s;
   // A vehicle that has not moved past the deadband stands, however long the silence was.
   const double near_m = network_.route_distance_m(position_, to, options_.stationary_deadband_m);
-  const bool standing = near_m == 0.0 || near_m < options_.stationary_deadband_m;
+  const bool stopped =
+      last_.speed_mps < options_.stopped_speed_mps && fix.speed_mps < options_.stopped_speed_mps;
+  const bool standing = stopped || near_m == 0.0 || near_m < options_.stationary_deadband_m;
   if (standing) {
     last_ = fix;
     skipped_ = 0;
@@ -94,10 +96,20 @@ PathStep PathBuilder::join(const ChargeFix& fix, double dt_s) {
     return step;
   }
   const double length_m = path_length_m(*path);
-  const double hop_m = (network_.point_en(to.key, to.along_m) - network_.point_en(position_.key, position_.along_m)).norm();
+  const double hop_m =
+      (network_.point_en(to.key, to.along_m) - network_.point_en(position_.key, position_.along_m)).norm();
   if (hop_m <= options_.detour_max_hop_m && length_m > hop_m + options_.detour_slack_m) {
-    ++detours_;  // noise behind the vehicle or past a junction (ChargingOptions::detour_max_hop_m)
-    anchor(fix);
+    // Noise (ChargingOptions::detour_max_hop_m). Behind the charged position (it is a short route
+    // from the new fix): the vehicle stands there, the position stays ahead. Elsewhere (a junction
+    // fix labelled past the exit, the next one on the exit road): the position moves to the fix.
+    ++detours_;
+    const double back_m = network_.route_distance_m(to, position_, hop_m + options_.detour_slack_m);
+    if (back_m <= hop_m + options_.detour_slack_m) {
+      last_ = fix;
+      skipped_ = 0;
+    } else {
+      anchor(fix);
+    }
     return step;
   }
   if (bridged && length_m > options_.bridge_max_m) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -23,6 +24,11 @@ struct ChargeFix {
   double road_margin = 0.0;  // the map matcher's best-vs-second lead (infinite: single candidate)
   int nsat = 0;              // satellites used
   int trench_los = -1;       // satellites judged line-of-sight by the Urban Trench; -1 unknown
+  /// Horizontal speed from the tracking filter (Doppler) [m/s]; NaN when unknown (no track mode).
+  double speed_mps = std::numeric_limits<double>::quiet_NaN();
+  /// Its horizontal velocity, east and north [m/s]; NaN when unknown.
+  double vel_e_mps = std::numeric_limits<double>::quiet_NaN();
+  double vel_n_mps = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Why a FixRecord could not become a ChargeFix's matched position (the fix is still used as an

@@ -54,6 +54,12 @@ struct ChargingOptions {
   /// the driver's favour. 20 m: above the along-track noise of a matched fix (a few metres), below
   /// the shortest loop a vehicle can drive (a mini-roundabout's ~40 m), and 1 s of driving at 72 km/h.
   double detour_max_hop_m = 20.0;
+  /// A step whose two fixes both report a speed (the tracking filter's Doppler velocity) below
+  /// this [m/s] is standing, whatever the matched positions say: a parked vehicle's matched
+  /// position wanders by +-2 m along the road, beyond the deadband, and each wander was charged
+  /// (a vehicle parked 3 minutes was charged 74 m). Doppler speed noise is ~0.1 m/s; 0.5 m/s is
+  /// below any driving, and a vehicle creeping slower loses at most 0.5 m per second of it.
+  double stopped_speed_mps = 0.5;
   /// Route length beyond the hop that marks the detour as noise. 30 m: a junction's geometry makes
   /// the real path up to ~10 m longer than the chord between two fixes; a loop adds ~40 m or more.
   double detour_slack_m = 30.0;
