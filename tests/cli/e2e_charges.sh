@@ -17,9 +17,12 @@ tariff=$root/deploy/examples/london-ccz-tariff.json
 domain=67
 server_test_scratch  # $work, $server_pid, $port; cleaned up on exit
 
+# As bench/tolling_eval.py simulates a run (its folder name, start in the tariff's hours), so its
+# truth oracle can judge the charges.
+mkdir -p "$work/eval"
 "$bin/urbantoll" sim --city "$osm" --systems G --nav "$nav" --duration 90 --vehicles 2 --seed 3 \
-  --start 2010-07-01T09:00:00 \
-  --out "$work/sim" --quiet
+  --start 2010-07-01T08:00:00 --out "$work/eval/random-s3" --quiet
+ln -s "$work/eval/random-s3" "$work/sim"
 charging=(--mode track --roads "$osm" --zones "$zones" --tariffs "$tariff")
 
 # Offline: the folder form, one vehicle per observation file named by its id.
@@ -28,14 +31,24 @@ charging=(--mode track --roads "$osm" --zones "$zones" --tariffs "$tariff")
 header=$(head -1 "$work/solve.csv")
 [ "$header" = "vehicle,zone,trip,start,end,distance_m,amount_minor,currency,evidence" ] &&
   ok "solve --charges: the documented columns" || bad "solve --charges header: $header"
-read -r rows vehicles metres < <(python3 - "$work/solve.csv" << 'PY'
-import csv, sys
-r = list(csv.DictReader(open(sys.argv[1])))
-print(len(r), len({x["vehicle"] for x in r if float(x["distance_m"]) > 0}), round(sum(float(x["distance_m"]) for x in r)))
+rows=$(($(wc -l < "$work/solve.csv") - 1))
+# Against the simulator's truth (an oracle independent of the C++ code): each vehicle charged
+# within 5 % of the metres it drove inside the zone (the fleet target, 1 % at p95, is measured by
+# bench/tolling_eval.py over 84 vehicles), none charged outside, none missed.
+if python3 "$root/bench/tolling_eval.py" "$bin" "$data" "$work/eval" --seeds 3 --vehicles 2 --duration 90 \
+  --outside-vehicles 0 --boundary-vehicles 0 --crossing-vehicles 0 --charges "$work/solve.csv" \
+  --json "$work/eval.json" > "$work/eval.md" 2> "$work/eval.log" &&
+  python3 - "$work/eval.json" << 'PY'; then ok "solve's charges against the truth: $(cat "$work/eval.verdict")"; else bad "charges against the truth: $(cat "$work/eval.verdict" 2> /dev/null || tail -3 "$work/eval.log")"; fi
+import json, os, sys
+d = json.load(open(sys.argv[1]))
+recs = d["records"]["file"]
+bad = [r for r in recs if r["entered"] != r["charged"]]
+errs = [(r["vehicle"], round(r["truth_m"], 1), round(r["charged_m"], 1)) for r in recs if r["entered"]]
+worst = max((abs(c - t) / t for _, t, c in errs if t >= 50), default=0.0)
+verdict = f"truth/charged m {errs}, worst {100 * worst:.2f} %, {len(bad)} false or missed"
+open(os.path.join(os.path.dirname(sys.argv[1]), "eval.verdict"), "w").write(verdict)
+sys.exit(0 if errs and not bad and worst <= 0.05 else 1)
 PY
-)
-[ "$vehicles" -eq 2 ] && [ "$metres" -gt 100 ] && ok "solve: $rows charge records, $metres m charged to both vehicles" ||
-  bad "solve: $rows records, $vehicles vehicles charged, $metres m"
 fixed=$(python3 -c "import csv,sys; print(len({r['vehicle'] for r in csv.DictReader(open(sys.argv[1]))}))" "$work/fixes.csv")
 [ "$fixed" -eq 2 ] && ok "solve --out on a folder: one fixes file with both vehicles" || bad "fixes of $fixed vehicles"
 
