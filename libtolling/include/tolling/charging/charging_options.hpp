@@ -6,7 +6,7 @@
 
 namespace urbantoll::charging {
 
-/// What is billed of metres whose evidence is not good (docs/tolling-charging.md, "Policies"):
+/// What is billed of metres whose evidence is not good (docs/tolling.md, "Evidence classes and policies"):
 ///  - charge: billed as measured (status charged);
 ///  - lower_bound: each record billed at its distance minus the position uncertainty at both of
 ///    its ends (status lower_bound; never below 0): the length the vehicle drove at least;
@@ -64,7 +64,7 @@ struct ChargingOptions {
   /// the real path up to ~10 m longer than the chord between two fixes; a loop adds ~40 m or more.
   double detour_slack_m = 30.0;
 
-  // Evidence thresholds: a fix is good when it meets all four (docs/tolling-charging.md).
+  // Evidence thresholds: a fix is good when it meets all four (docs/tolling.md, "Evidence classes and policies").
   /// Largest horizontal protection level [m]. 25 m: above it a fix cannot tell neighbouring parallel
   /// streets or the two sides of a zone boundary street apart. An unknown HPL (<= 0) fails.
   double max_hpl_m = 25.0;
