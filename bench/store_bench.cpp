@@ -25,6 +25,7 @@ using Clock = std::chrono::steady_clock;
 struct Args {
   std::string pg;  // a server URL (database "postgres"): each run creates its own database
   int fixes = 200000, charges = 20000, vehicles = 50, reps = 3;
+  std::size_t batch = 1000;  // rows per transaction at most (the stores' default)
 };
 
 store::FixRecord fix(int i, int vehicles) {
@@ -130,21 +131,35 @@ void bench(const Args& a, bool pg) {
     if (pg)  // the other PostgreSQL write method, for comparison (a database of its own)
       fixes_values.push_back(run<store::FixStore>(
           [&] {
-            return std::make_unique<store::PgFixStore>(
-                fresh_pg(a.pg, a.reps + rep), store::PgFixStoreOptions{}, store::PgWriteMethod::Values);
+            store::PgFixStoreOptions o;
+            o.batch_rows = a.batch;
+            o.max_queued_rows = std::max<std::size_t>(o.max_queued_rows, 4 * a.batch);
+            return std::make_unique<store::PgFixStore>(fresh_pg(a.pg, a.reps + rep), o,
+                                                       store::PgWriteMethod::Values);
           },
           a.fixes, [&](store::FixStore& s, int i) { s.append(fix(i, a.vehicles)); }));
     const std::string db = pg ? fresh_pg(a.pg, rep) : fresh_sqlite(rep);
     fixes.push_back(run<store::FixStore>(
         [&]() -> std::unique_ptr<store::FixStore> {
-          if (pg) return std::make_unique<store::PgFixStore>(db);
-          return std::make_unique<store::SqliteFixStore>(db);
+          if (pg) {
+            store::PgFixStoreOptions o;
+            o.batch_rows = a.batch;
+            o.max_queued_rows = std::max<std::size_t>(o.max_queued_rows, 4 * a.batch);
+            return std::make_unique<store::PgFixStore>(db, o);
+          }
+          store::SqliteFixStoreOptions o;
+          o.batch_rows = a.batch;
+          o.max_queued_rows = std::max<std::size_t>(o.max_queued_rows, 4 * a.batch);
+          return std::make_unique<store::SqliteFixStore>(db, o);
         },
         a.fixes, [&](store::FixStore& s, int i) { s.append(fix(i, a.vehicles)); }));
     charges.push_back(run<store::ChargeStore>(
         [&]() -> std::unique_ptr<store::ChargeStore> {
-          if (pg) return std::make_unique<store::PgChargeStore>(db);
-          return std::make_unique<store::SqliteChargeStore>(db);
+          store::ChargeStoreOptions o;
+          o.batch_rows = a.batch;
+          o.max_queued_rows = std::max<std::size_t>(o.max_queued_rows, 4 * a.batch);
+          if (pg) return std::make_unique<store::PgChargeStore>(db, o);
+          return std::make_unique<store::SqliteChargeStore>(db, o);
         },
         a.charges, [&](store::ChargeStore& s, int i) { s.append(charge(i, a.vehicles)); }));
     if (!pg) fresh_sqlite(rep);  // removes the files
@@ -170,9 +185,12 @@ int main(int argc, char** argv) {
       a.vehicles = std::stoi(v);
     else if (k == "--reps")
       a.reps = std::stoi(v);
+    else if (k == "--batch")  // rows per transaction (the stores' batch_rows)
+      a.batch = static_cast<std::size_t>(std::stoul(v));
     else {
-      std::fprintf(stderr,
-                   "usage: store_bench [--pg URL] [--fixes N] [--charges N] [--vehicles N] [--reps N]\n");
+      std::fprintf(
+          stderr,
+          "usage: store_bench [--pg URL] [--fixes N] [--charges N] [--vehicles N] [--reps N] [--batch N]\n");
       return 2;
     }
   }
