@@ -243,6 +243,39 @@ TEST(ChargingPath, StoppedSpeedHoldsAWanderingPosition) {
   EXPECT_GT(run(net, zones, fixes).length(Evidence::Good), 100.0) << "the wander, charged without a speed";
 }
 
+// Poor fixes fall 10-20 m behind while the vehicle drives on: each back-and-forth was charged both
+// ways. Against the filter's velocity at both fixes, the step waits (ChargingOptions::reverse_speed_mps).
+TEST(ChargingPath, AlongTrackNoiseAgainstTheVelocityIsNotDrivenTwice) {
+  const RoadNetwork net(urbantoll::test::straight_road(10, 100.0));
+  const PolygonZones zones({PolygonZones::box(0.0, -40.0, 1000.0, 40.0)});
+  std::vector<ChargeFix> fixes;
+  const double along[] = {0.0, 10.0, 20.0, 12.0, 40.0, 50.0};  // the 4th fix 18 m behind the truth
+  for (int i = 0; i < 6; ++i) {
+    fixes.push_back(fix_on(net, "line:3", along[i], kT0 + i * kSecond_ns));
+    fixes.back().speed_mps = 10.0;
+    fixes.back().vel_e_mps = 10.0;  // east, the segment's direction
+    fixes.back().vel_n_mps = 0.0;
+  }
+  EXPECT_NEAR(run(net, zones, fixes).length(Evidence::Good), 50.0, 1e-9);
+  ChargingOptions off;
+  off.reverse_speed_mps = 1e9;  // the rule off: 8 m back and 28 m forth charged
+  EXPECT_NEAR(run(net, zones, fixes, off).length(Evidence::Good), 66.0, 1e-9);
+  // A U-turn: slow through zero, then driving west; the step after it is charged.
+  std::vector<ChargeFix> uturn{fixes[0], fixes[1], fixes[2]};
+  ChargeFix slow = fix_on(net, "line:3", 21.0, kT0 + 3 * kSecond_ns);
+  slow.speed_mps = 0.8;
+  slow.vel_e_mps = -0.8;
+  slow.vel_n_mps = 0.0;
+  ChargeFix west = fix_on(net, "line:3", 11.0, kT0 + 4 * kSecond_ns);
+  west.speed_mps = 10.0;
+  west.vel_e_mps = -10.0;
+  west.vel_n_mps = 0.0;
+  uturn.push_back(slow);
+  uturn.push_back(west);
+  // 0 -> 20, the 1 m on to 21 within the deadband (the position stays at 20), 20 -> 11 west.
+  EXPECT_NEAR(run(net, zones, uturn).length(Evidence::Good), 20.0 + 9.0, 1e-9);
+}
+
 TEST(ChargingPath, DegradedEvidenceAndCriteria) {
   const RoadNetwork net(urbantoll::test::straight_road(10, 100.0));
   const PolygonZones zones({PolygonZones::box(0.0, -40.0, 1000.0, 40.0)});

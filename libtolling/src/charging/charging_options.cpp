@@ -46,6 +46,7 @@ std::string ChargingOptions::validate() const {
   if (!non_negative(stationary_deadband_m)) return "stationary_deadband_m must be >= 0";
   if (!non_negative(detour_max_hop_m)) return "detour_max_hop_m must be >= 0";
   if (!non_negative(stopped_speed_mps)) return "stopped_speed_mps must be >= 0";
+  if (!non_negative(reverse_speed_mps)) return "reverse_speed_mps must be >= 0";
   if (!non_negative(detour_slack_m)) return "detour_slack_m must be >= 0";
   if (!positive(max_hpl_m)) return "max_hpl_m must be > 0";
   if (!std::isfinite(min_road_margin)) return "min_road_margin must be finite";

@@ -67,6 +67,14 @@ PathGap PathBuilder::gap(const ChargeFix& fix, const char* reason, double networ
   return g;
 }
 
+bool PathBuilder::against_travel(const map::PathPiece& piece, const ChargeFix& at) const {
+  if (!(at.speed_mps > options_.reverse_speed_mps)) return false;  // unknown (NaN) or too slow
+  const Eigen::Vector2d d =
+      network_.point_en(piece.key, network_.segment_length_m(piece.key)) - network_.point_en(piece.key, 0.0);
+  const double sign = piece.to_along_m > piece.from_along_m ? 1.0 : -1.0;
+  return sign * d.dot(Eigen::Vector2d(at.vel_e_mps, at.vel_n_mps)) < 0.0;
+}
+
 PathStep PathBuilder::join(const ChargeFix& fix, double dt_s) {
   const gnss::RoadPosition to{*fix.segment,
                               std::clamp(fix.along_m, 0.0, network_.segment_length_m(*fix.segment))};
@@ -93,6 +101,11 @@ PathStep PathBuilder::join(const ChargeFix& fix, double dt_s) {
   if (!path) {
     step.gap = gap(fix, "implausible_speed", -1.0);
     anchor(fix);
+    return step;
+  }
+  if (path->size() == 1 && against_travel(path->front(), last_) && against_travel(path->front(), fix)) {
+    last_ = fix;  // along-track noise behind the vehicle (ChargingOptions::reverse_speed_mps): wait
+    skipped_ = 0;
     return step;
   }
   const double length_m = path_length_m(*path);

@@ -60,11 +60,19 @@ struct ChargingOptions {
   /// (a vehicle parked 3 minutes was charged 74 m). Doppler speed noise is ~0.1 m/s; 0.5 m/s is
   /// below any driving, and a vehicle creeping slower loses at most 0.5 m per second of it.
   double stopped_speed_mps = 0.5;
+  /// A step along one segment running against the tracking filter's velocity at both its fixes,
+  /// each faster than this [m/s], is along-track noise: poor fixes (HPL 25-40 m) fall 10-20 m
+  /// behind the previous one while the vehicle drives on, and each back-and-forth was charged both
+  /// ways (+5-13 % on the worst vehicles). The charged position waits where it is until the fixes
+  /// pass it. Only within a segment: at a junction the velocity turns before the route does. A
+  /// U-turn slows through zero, below 2 m/s; after it the velocity agrees with the step again.
+  double reverse_speed_mps = 2.0;
   /// Route length beyond the hop that marks the detour as noise. 30 m: a junction's geometry makes
   /// the real path up to ~10 m longer than the chord between two fixes; a loop adds ~40 m or more.
   double detour_slack_m = 30.0;
 
-  // Evidence thresholds: a fix is good when it meets all four (docs/tolling.md, "Evidence classes and policies").
+  // Evidence thresholds: a fix is good when it meets all four (docs/tolling.md, "Evidence classes and
+  // policies").
   /// Largest horizontal protection level [m]. 25 m: above it a fix cannot tell neighbouring parallel
   /// streets or the two sides of a zone boundary street apart. An unknown HPL (<= 0) fails.
   double max_hpl_m = 25.0;

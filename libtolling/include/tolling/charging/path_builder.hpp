@@ -50,6 +50,8 @@ class PathBuilder {
   PathStep join(const ChargeFix& fix, double dt_s);
   PathGap gap(const ChargeFix& fix, const char* reason, double network_m) const;
   void anchor(const ChargeFix& fix);
+  /// Whether the piece runs against the vehicle's velocity at that fix (ChargingOptions::reverse_speed_mps).
+  bool against_travel(const map::PathPiece& piece, const ChargeFix& at) const;
 
   const map::RoadNetwork& network_;
   ChargingOptions options_;
