@@ -9,7 +9,7 @@ namespace urbantoll::service {
 
 std::int64_t fix_time_ns(const gnss::Fix& f) {
   if (!f.gps_time_valid) return std::llround(f.stamp_s * 1e9);
-  return f.time.whole_seconds() * 1'000'000'000 + std::llround(f.time.fraction_s() * 1e9);
+  return f.time.to_ns();
 }
 
 charging::ChargeFix to_charge_fix(const gnss::Fix& f, std::uint64_t seq) {

@@ -25,7 +25,7 @@ constexpr int kRoadStateCount = static_cast<int>(gnss::RoadState::Matched) + 1;
 
 std::int64_t store_time_ns(const gnss::ObsEpoch& e) {
   if (!e.gps_time_valid) return std::llround(e.stamp_s * 1e9);
-  return e.time.whole_seconds() * 1'000'000'000 + std::llround(e.time.fraction_s() * 1e9);
+  return e.time.to_ns();
 }
 
 store::FixRecord to_record(const dds::PositionFix& f, std::int64_t time_ns) {

@@ -42,8 +42,7 @@ constexpr double kZoneFrom_m = 250.3,
 
 // GPS ns of a UTC wall-clock time on Monday 2026-03-02.
 std::int64_t gps_ns(int hour, int minute, double second) {
-  const urbantoll::gnss::GpsTime t = urbantoll::gnss::gps_from_utc({2026, 3, 2, hour, minute, second});
-  return t.whole_seconds() * kSecond_ns + static_cast<std::int64_t>(std::llround(t.fraction_s() * 1e9));
+  return urbantoll::gnss::gps_from_utc({2026, 3, 2, hour, minute, second}).to_ns();
 }
 
 std::string tariff_json(const std::string& class_rules, const std::string& exempt = "[]") {

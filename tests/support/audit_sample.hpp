@@ -12,8 +12,7 @@ namespace urbantoll::test {
 
 /// GPS ns of a UTC calendar time.
 inline std::int64_t gps_ns_of_utc(int y, int mo, int d, int h, int mi, double s) {
-  const gnss::GpsTime t = gnss::gps_from_utc({y, mo, d, h, mi, s});
-  return t.whole_seconds() * 1000000000LL + static_cast<std::int64_t>(t.fraction_s() * 1e9 + 0.5);
+  return gnss::gps_from_utc({y, mo, d, h, mi, s}).to_ns();
 }
 
 /// The sample's street: along latitude 51.5, from lon -0.1000 eastwards, one fix per second

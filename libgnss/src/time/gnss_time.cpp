@@ -79,6 +79,18 @@ std::int64_t days_from_civil(int year, int month, int day) {
   return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
 }
 
+GpsTime GpsTime::from_ns(std::int64_t ns) {
+  constexpr std::int64_t kNsPerS = 1'000'000'000;
+  std::int64_t whole = ns / kNsPerS, rest = ns % kNsPerS;
+  if (rest < 0) {
+    rest += kNsPerS;
+    --whole;
+  }
+  return from_seconds(whole, static_cast<double>(rest) * 1e-9);
+}
+
+std::int64_t GpsTime::to_ns() const { return whole_s_ * 1'000'000'000 + std::llround(frac_s_ * 1e9); }
+
 GpsTime GpsTime::from_seconds(std::int64_t whole_s, double frac_s) {
   GpsTime t;
   const double fl = std::floor(frac_s);

@@ -9,14 +9,6 @@
 #include "tolling/store/hash_chain.hpp"
 
 namespace urbantoll::store {
-namespace {
-
-std::int64_t to_ns(const gnss::GpsTime& t) {
-  return t.whole_seconds() * 1000000000LL + std::llround(t.fraction_s() * 1e9);
-}
-
-}  // namespace
-
 void utc_day_range_ns(const std::string& day, std::int64_t& start_ns, std::int64_t& end_ns) {
   gnss::CivilTime c;
   char tail = 0;
@@ -27,8 +19,8 @@ void utc_day_range_ns(const std::string& day, std::int64_t& start_ns, std::int64
   if (!parsed || back.year != c.year || back.month != c.month || back.day != c.day)
     throw std::invalid_argument("day \"" + day + "\": expected a UTC date YYYY-MM-DD");
   const gnss::CivilTime next = (gnss::GpsTime::from_civil(c) + 86400.0).to_civil();
-  start_ns = to_ns(gnss::gps_from_utc(c));
-  end_ns = to_ns(gnss::gps_from_utc(gnss::CivilTime{next.year, next.month, next.day, 0, 0, 0.0}));
+  start_ns = gnss::gps_from_utc(c).to_ns();
+  end_ns = gnss::gps_from_utc(gnss::CivilTime{next.year, next.month, next.day, 0, 0, 0.0}).to_ns();
 }
 
 ChainVerdict verify_read_chain(const std::string& vehicle, const std::vector<charging::ChargeRecord>& records,

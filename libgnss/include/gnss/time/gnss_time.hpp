@@ -26,6 +26,10 @@ class GpsTime {
   static GpsTime from_week_tow(int week, double tow_s);
   /// Calendar date/time read as GPST.
   static GpsTime from_civil(const CivilTime& c);
+  /// Integer nanoseconds since the GPS epoch (the store's and the charging's time key), and back
+  /// (split towards the past: -1 ns is the last nanosecond of the second before the epoch).
+  static GpsTime from_ns(std::int64_t ns);
+  std::int64_t to_ns() const;
 
   std::int64_t whole_seconds() const { return whole_s_; }
   double fraction_s() const { return frac_s_; }
