@@ -63,13 +63,13 @@ DdsContextOptions dds_options(const ServerConfig& cfg, WriterDirectory& writers)
 }
 
 /// The charging of --zones / --tariffs over the road network, once for every shard.
-std::shared_ptr<const charging::ChargingContext> load_charging(const ServerConfig& cfg,
-                                                               std::shared_ptr<const map::RoadNetwork> roads) {
+std::shared_ptr<const charging::ChargingContext> load_charging(
+    const ServerConfig& cfg, std::shared_ptr<const map::RoadNetwork> roads) {
   if (!cfg.charging.enabled()) return nullptr;
   std::string summary;
   auto context = service::load_charging(cfg.charging, std::move(roads), &summary);
-  spdlog::info("serve: charging: {}; degraded {}, bridged {}, trip silence {} s", summary, cfg.charging.degraded,
-               cfg.charging.bridged, cfg.charging.trip_silence_s);
+  spdlog::info("serve: charging: {}; degraded {}, bridged {}, trip silence {} s", summary,
+               cfg.charging.degraded, cfg.charging.bridged, cfg.charging.trip_silence_s);
   return context;
 }
 
@@ -131,15 +131,13 @@ std::unique_ptr<store::FixStore> Server::open_store(const ServerConfig& cfg, Ser
     s = std::move(pg);
   } else {
     store::SqliteFixStoreOptions lite;
-    lite.max_commit_delay = so.max_commit_delay;
-    lite.give_up_after = so.give_up_after;
-    lite.on_committed = std::move(so.on_committed);
-    lite.on_error = std::move(so.on_error);
+    static_cast<store::WriterOptions<store::FixRecord>&>(lite) = std::move(so);
     auto sq = std::make_unique<store::SqliteFixStore>(cfg.db, std::move(lite));
     at_open = sq->summary_at_open();
     s = std::move(sq);
   }
-  spdlog::info("store {}: {} fixes of {} vehicles stored before this start", shown, at_open.rows, at_open.vehicles);
+  spdlog::info("store {}: {} fixes of {} vehicles stored before this start", shown, at_open.rows,
+               at_open.vehicles);
   return s;
 }
 

@@ -39,19 +39,8 @@ void require(bool ok, const std::string& what) {
 }
 
 void validate(const SqliteFixStoreOptions& o) {
-  const auto ms = [](milliseconds d) { return std::to_string(d.count()) + " ms"; };
-  require(o.batch_rows >= 1, "batch_rows must be >= 1 (got 0)");
-  require(o.max_commit_delay > milliseconds(0) && o.max_commit_delay <= milliseconds(1000),
-          "max_commit_delay must be in (0, 1000 ms] (got " + ms(o.max_commit_delay) + ")");
-  require(o.linger >= milliseconds(0) && o.linger <= o.max_commit_delay,
-          "linger must be in [0, max_commit_delay] (got " + ms(o.linger) + ")");
-  require(o.max_queued_rows >= o.batch_rows, "max_queued_rows (" + std::to_string(o.max_queued_rows) +
-                                                 ") must be >= batch_rows (" + std::to_string(o.batch_rows) +
-                                                 ")");
-  require(o.retry_initial > milliseconds(0), "retry_initial must be > 0 (got " + ms(o.retry_initial) + ")");
-  require(o.retry_max >= o.retry_initial,
-          "retry_max (" + ms(o.retry_max) + ") must be >= retry_initial (" + ms(o.retry_initial) + ")");
-  require(o.give_up_after >= milliseconds(0), "give_up_after must be >= 0 (got " + ms(o.give_up_after) + ")");
+  const std::string why = o.validate();
+  require(why.empty(), why);
 }
 
 void bind_text(sqlite3_stmt* st, int col, const std::string& s) {

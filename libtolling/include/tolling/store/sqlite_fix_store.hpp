@@ -15,36 +15,19 @@
 #include <vector>
 
 #include "tolling/store/fix_store.hpp"
+#include "tolling/store/writer_options.hpp"
 
 struct sqlite3;
 struct sqlite3_stmt;
 
 namespace urbantoll::store {
 
-struct SqliteFixStoreOptions {
-  std::size_t batch_rows = 1000;
-  /// The writer commits what is queued as soon as it is idle; while it is busy, rows gather into
-  /// the next transaction. `linger` lets it wait this long for more rows before an idle commit
-  /// (0 = commit at once). A row is committed at the latest `max_commit_delay` after append()
-  /// (while the database accepts commits); must be <= 1 s.
-  std::chrono::milliseconds linger{0};
-  std::chrono::milliseconds max_commit_delay{1000};
-  std::size_t max_queued_rows = 200000;  // append() blocks beyond this (back-pressure)
-  /// A failed commit is retried after `retry_initial`, doubling up to `retry_max`.
-  std::chrono::milliseconds retry_initial{50};
-  std::chrono::milliseconds retry_max{2000};
-  /// At destruction, rows still failing after this long are given up (counted in failed()).
-  std::chrono::milliseconds give_up_after{10000};
+/// The batching writer's options (writer_options.hpp), plus SQLite's size limit. On a duplicate,
+/// on_committed's `stored` carries the columns of the row already there with the appended
+/// record's epoch_sent_time_s; on_error's message names the database and the SQLite error.
+struct SqliteFixStoreOptions : WriterOptions<FixRecord> {
   /// SQLite max_page_count (0 = SQLite's default): a size limit, tests use it as a full disk.
   std::uint64_t max_pages = 0;
-  /// Called on the writer thread after each COMMIT, once per row of the transaction, in append
-  /// order: `stored` is the row as it is in the database (on a duplicate, the columns of the row
-  /// that was already there, with the appended record's epoch_sent_time_s), `inserted` false for
-  /// a duplicate, `wait_s` the seconds from append() to commit.
-  std::function<void(const FixRecord& stored, bool inserted, double wait_s)> on_committed;
-  /// Called on the writer thread for each failed commit attempt (message names the database and
-  /// the SQLite error) and once when commits succeed again ("recovered after N failures").
-  std::function<void(const std::string& message)> on_error;
 };
 
 class SqliteFixStore final : public FixStore {

@@ -1,5 +1,5 @@
-// Options of a store's batching writer thread (SQLite charges, PostgreSQL fixes and charges): the
-// same semantics as SqliteFixStoreOptions (group commit, bounded delay, retry, back-pressure).
+// Options of a store's batching writer thread (every engine: SQLite fixes and charges, PostgreSQL
+// fixes and charges): group commit, bounded delay, retry, back-pressure.
 #pragma once
 
 #include <chrono>
