@@ -13,11 +13,10 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "common/dds_convert.hpp"
 #include "common/charge_fix_convert.hpp"
 #include "common/charges_csv.hpp"
 #include "common/charging_settings.hpp"
-#include "tolling/charging/charger.hpp"
+#include "common/dds_convert.hpp"
 #include "common/positioning_settings.hpp"
 #include "common/revised_fixes.hpp"
 #include "common/road_map.hpp"
@@ -26,6 +25,7 @@
 #include "fix_writer.hpp"
 #include "gnss/core/constants.hpp"
 #include "gnss/ephemeris/nav_store.hpp"
+#include "gnss/integrity/thresholds.hpp"
 #include "gnss/rinex/nav_reader.hpp"
 #include "gnss/rinex/obs_reader.hpp"
 #include "gnss/smartloc/smartloc_reader.hpp"
@@ -33,6 +33,7 @@
 #include "gnss/solver/positioning_pipeline.hpp"
 #include "progress.hpp"
 #include "sat_subset.hpp"
+#include "tolling/charging/charger.hpp"
 
 namespace urbantoll::cli {
 namespace {
@@ -147,6 +148,7 @@ struct SolveShared {
   SolveShared(const SolveArgs& a, gnss::PipelineOptions o) : args(a), options(std::move(o)) {}
   const SolveArgs& args;
   gnss::PipelineOptions options;
+  std::shared_ptr<const gnss::IntegrityThresholds> thresholds;  // built once, every file's pipeline
   bool smartloc = false;
   gnss::NavStore nav;
   std::shared_ptr<const trench::SectionIndex> sections;
@@ -179,14 +181,15 @@ class SolveCharges {
       metres += r.distance_m;
       if (r.status != charging::ChargeStatus::Held) minor += r.amount_minor;
     }
-    std::fprintf(stderr,
-                 "solve: charges: %zu records, %.1f m charged, %lld minor units billed; trips %llu, gaps %llu; "
-                 "fixes used %llu, unmatched %llu, rejected duplicate %llu, out of order %llu -> %s\n",
-                 out_.records.size(), metres, static_cast<long long>(minor),
-                 static_cast<unsigned long long>(c.trips), static_cast<unsigned long long>(c.gaps),
-                 static_cast<unsigned long long>(c.fixes_used), static_cast<unsigned long long>(c.fixes_unmatched),
-                 static_cast<unsigned long long>(c.rejected_duplicate),
-                 static_cast<unsigned long long>(c.rejected_out_of_order), path_.c_str());
+    std::fprintf(
+        stderr,
+        "solve: charges: %zu records, %.1f m charged, %lld minor units billed; trips %llu, gaps %llu; "
+        "fixes used %llu, unmatched %llu, rejected duplicate %llu, out of order %llu -> %s\n",
+        out_.records.size(), metres, static_cast<long long>(minor), static_cast<unsigned long long>(c.trips),
+        static_cast<unsigned long long>(c.gaps), static_cast<unsigned long long>(c.fixes_used),
+        static_cast<unsigned long long>(c.fixes_unmatched),
+        static_cast<unsigned long long>(c.rejected_duplicate),
+        static_cast<unsigned long long>(c.rejected_out_of_order), path_.c_str());
   }
 
  private:
@@ -201,7 +204,7 @@ using FinalFix = std::function<void(const SolveInput&, const gnss::Fix&)>;
 void solve_file(const SolveShared& sh, const SolveInput& in, FixWriter* writer, ResidualWriter& residuals,
                 ProgressBar& bar, std::uint64_t bytes_before, SolveTally& tally, const FinalFix& final_fix) {
   const SolveArgs& a = sh.args;
-  gnss::PositioningPipeline pipeline(sh.options);
+  gnss::PositioningPipeline pipeline(sh.options, sh.thresholds);
   const gnss::SolveContext context{sh.smartloc ? nullptr : &sh.nav, sh.sections.get(), sh.roads.get()};
   gnss::ObsEpoch epoch;
   // Map-aided fixes wait for the decoder's revision (its lag) before they are written.
@@ -283,7 +286,10 @@ int run_solve(const SolveArgs& a) {
   SolveShared sh(a, service::to_pipeline_options(a.positioning));
   sh.smartloc = a.format == "smartloc";
   if (!sh.smartloc && a.format != "rinex") throw std::invalid_argument("--format must be rinex or smartloc");
-  { gnss::PositioningPipeline check(sh.options); }  // throws on invalid options, before any file is read
+  // Invalid options are refused before any file is read.
+  if (const std::string why = sh.options.validate(); !why.empty()) throw std::invalid_argument(why);
+  sh.thresholds = std::make_shared<const gnss::IntegrityThresholds>(sh.options.p_false_alarm,
+                                                                    sh.options.p_missed_detection);
   const bool folder = std::filesystem::is_directory(a.obs);
   const std::vector<SolveInput> inputs = solve_inputs(a.obs);
   if (folder && !a.residuals.empty())
@@ -317,11 +323,13 @@ int run_solve(const SolveArgs& a) {
   if (a.charging.enabled() || !a.charges.empty()) {
     if (a.charges.empty()) throw std::invalid_argument("--zones and --tariffs need --charges FILE");
     std::string summary;
-    charges = std::make_unique<SolveCharges>(service::load_charging(a.charging, sh.roads, &summary), a.charges);
+    charges =
+        std::make_unique<SolveCharges>(service::load_charging(a.charging, sh.roads, &summary), a.charges);
     if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
   }
   FinalFix final_fix;
-  if (charges) final_fix = [&charges](const SolveInput& in, const gnss::Fix& f) { charges->add(in.vehicle, f); };
+  if (charges)
+    final_fix = [&charges](const SolveInput& in, const gnss::Fix& f) { charges->add(in.vehicle, f); };
   std::uint64_t total = 0;
   for (const auto& in : inputs) total += std::filesystem::file_size(in.obs);
   ProgressBar bar("solve", total);

@@ -25,11 +25,16 @@ charging::ChargingOptions to_charging_options(const ChargingSettings& s) {
   return o;
 }
 
-std::shared_ptr<const charging::ChargingContext> load_charging(
-    const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network, std::string* summary) {
+void check_charging(const ChargingSettings& s, bool have_roads) {
   if (s.zones.empty() || s.tariffs.empty())
     throw std::invalid_argument("charging needs both --zones and --tariffs");
-  if (!network) throw std::invalid_argument("--zones needs --roads: charges follow the matched road path");
+  if (!have_roads) throw std::invalid_argument("--zones needs --roads: charges follow the matched road path");
+  (void)to_charging_options(s);
+}
+
+std::shared_ptr<const charging::ChargingContext> load_charging(
+    const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network, std::string* summary) {
+  check_charging(s, network != nullptr);
   const charging::ChargingOptions options = to_charging_options(s);
   const zones::ZoneSet zone_set = zones::ZoneSet::load(s.zones);
   auto tariff = std::make_shared<const tariff::Tariff>(tariff::Tariff::load(s.tariffs));

@@ -31,6 +31,10 @@ struct ChargingSettings {
 /// ChargingOptions::validate, a value out of range.
 charging::ChargingOptions to_charging_options(const ChargingSettings& s);
 
+/// Checks the settings without reading the files: both --zones and --tariffs, a road network
+/// (`have_roads`: charges follow the matched road path) and valid options; std::invalid_argument.
+void check_charging(const ChargingSettings& s, bool have_roads);
+
 /// Loads the zones and the tariff and makes the context over `network`. Throws
 /// std::invalid_argument when only one of zones / tariffs is given or there is no network (charging
 /// follows the matched road path: --roads is required), and the files' own located errors.

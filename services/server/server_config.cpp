@@ -127,14 +127,8 @@ void validate(const ServerConfig& cfg) {
   if (cfg.queue_capacity < 1) throw std::invalid_argument("queue-capacity must be >= 1");
   if (!(cfg.time_window_s > 0)) throw std::invalid_argument("time-window must be > 0");
   if (!(cfg.idle_timeout_s >= 0)) throw std::invalid_argument("idle-timeout must be >= 0");
-  (void)service::to_pipeline_options(cfg.positioning);
-  if (cfg.charging.enabled()) {
-    (void)service::to_charging_options(cfg.charging);
-    if (cfg.charging.zones.empty() || cfg.charging.tariffs.empty())
-      throw std::invalid_argument("charging needs both --zones and --tariffs");
-    if (cfg.positioning.roads.empty())
-      throw std::invalid_argument("--zones needs --roads: charges follow the matched road path");
-  }  // throws for an unknown mode, a bad weight, ...
+  (void)service::to_pipeline_options(cfg.positioning);  // throws for an unknown mode, a bad weight, ...
+  if (cfg.charging.enabled()) service::check_charging(cfg.charging, !cfg.positioning.roads.empty());
   if (cfg.db.empty()) throw std::invalid_argument("db must not be empty");
   if (cfg.max_vehicles < 1 || cfg.max_vehicles > 5000000)
     throw std::invalid_argument("max-vehicles must be in [1, 5000000]");
