@@ -1,13 +1,12 @@
 #include "server/epoch_processor.hpp"
 
-#include "common/charge_fix_convert.hpp"
-
 #include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
+#include "common/charge_fix_convert.hpp"
 #include "common/dds_convert.hpp"
 #include "server/fix_record.hpp"
 
@@ -56,7 +55,7 @@ void EpochProcessor::tick(Clock::time_point now) {
   const std::size_t n = vehicles_.evict_idle(
       now - timeout, ctx_.store->answered(), [this](const std::string& id, const VehicleState& v) {
         if (v.has_fix_instance)
-          ctx_.publisher->forget(id);  // frees the fix writer's instance of that vehicle
+          ctx_.publisher->forget(id);                     // frees the fix writer's instance of that vehicle
         if (charger_) charger_->forget(id, charge_out_);  // its open trip closes
       });
   emit_charges();
@@ -188,7 +187,8 @@ void EpochProcessor::charge(const std::string& id, const HeldFixTag& tag, const 
 
 void EpochProcessor::emit_charges() {
   if (!charger_) return;
-  ctx_.metrics->charge_trips.fetch_add(charge_out_.trips.size(), std::memory_order_relaxed);
+  if (!charge_out_.trips.empty())
+    ctx_.metrics->charge_trips.fetch_add(charge_out_.trips.size(), std::memory_order_relaxed);
   for (auto& r : charge_out_.records) ctx_.charges->append(std::move(r));
   charge_out_.records.clear();
   charge_out_.trips.clear();

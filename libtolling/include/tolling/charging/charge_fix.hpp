@@ -5,10 +5,6 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <string>
-
-#include "tolling/map/road_network.hpp"
-#include "tolling/store/fix_store.hpp"
 
 namespace urbantoll::charging {
 
@@ -30,14 +26,5 @@ struct ChargeFix {
   double vel_e_mps = std::numeric_limits<double>::quiet_NaN();
   double vel_n_mps = std::numeric_limits<double>::quiet_NaN();
 };
-
-/// Why a FixRecord could not become a ChargeFix's matched position (the fix is still used as an
-/// unmatched one).
-enum class FixConversion { Matched, Unmatched, UnknownSegment };
-
-/// The fix of a stored row; `segment` resolved through the network (segment id -> key). A row whose
-/// segment id the network does not know becomes an unmatched fix and `how` says UnknownSegment.
-ChargeFix charge_fix_from(const store::FixRecord& record, const map::RoadNetwork& network,
-                          FixConversion* how = nullptr);
 
 }  // namespace urbantoll::charging
