@@ -3,6 +3,8 @@
 // Viterbi, the classic FMM; and online, lag 0) and by the nearest segment, with the candidate
 // radius set for about 10 candidates per fix. items processed = fixes; single thread, so
 // items_per_second is fixes/s per core (FMM reports 25-45k fixes/s per core).
+// The route decoder (the charged path's HMM: directed states, settled online) on the same trip,
+// with 5 m noise and with 2 m (a filtered fix), the velocity unknown (no heading term).
 // Run: map_match_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -10,10 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "tolling/map/local_frame.hpp"
 #include "tolling/map/osm_import.hpp"
 #include "tolling/map/road_network.hpp"
 #include "tolling/matching/hmm_matcher.hpp"
 #include "tolling/matching/nearest_matcher.hpp"
+#include "tolling/matching/route_decoder.hpp"
 
 namespace {
 
@@ -106,6 +110,39 @@ BENCHMARK(BM_Hmm)
     ->Args({80, 1})
     ->ArgNames({"radius_m", "online"})
     ->Unit(benchmark::kMillisecond);
+
+void BM_RouteDecoder(benchmark::State& state) {
+  matching::RouteDecoderOptions o;
+  o.radius_m = static_cast<double>(state.range(0));
+  const map::CityMap& m = london().map();
+  const map::LocalFrame frame(m.origin);
+  std::vector<matching::RouteFix> fixes;
+  for (const auto& f : trip()) {
+    matching::RouteFix r;
+    r.time_ns = static_cast<std::int64_t>(f.time_s * 1e9);
+    r.ecef_m = *f.ecef_m;
+    const gnss::Geodetic g = gnss::ecef_to_geodetic(*f.ecef_m);
+    r.en_m = frame.to_en(g.lat_rad, g.lon_rad);
+    r.tag = fixes.size();
+    fixes.push_back(r);
+  }
+  std::vector<matching::SettledFix> out;
+  out.reserve(fixes.size());
+  matching::RouteDecoderSummary sum;
+  for (auto _ : state) {
+    matching::RouteDecoder decoder(london(), o);
+    out.clear();
+    for (const auto& f : fixes) decoder.add(f, out);
+    decoder.finish(out);
+    benchmark::DoNotOptimize(out.data());
+    sum = decoder.summary();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(fixes.size()));
+  state.counters["candidates"] = candidates_per_fix(o.radius_m);
+  state.counters["chains"] = static_cast<double>(sum.chains);
+  state.counters["most_held"] = static_cast<double>(sum.max_held);
+}
+BENCHMARK(BM_RouteDecoder)->Arg(30)->ArgName("radius_m")->Unit(benchmark::kMillisecond);
 
 void BM_Nearest(benchmark::State& state) {
   matching::NearestOptions o;
