@@ -125,7 +125,7 @@ TEST(ChargingPricing, DistanceInsideZoneAmountAndDetail) {
             33);  // fixes at 247 .. 663 m: steps from 19 to 51 s
   ASSERT_EQ(out.trips.size(), 1u);
   EXPECT_NEAR(out.trips[0].charged_m[0], 400.4, 1e-6);
-  EXPECT_NEAR(out.trips[0].driven_m[0], 1000.0, 1e-6);
+  EXPECT_NEAR(out.trips[0].driven_m[0], 1000.0, 1e-4);  // the fixes' lat/lon round trip: < 0.1 mm
   EXPECT_EQ(out.trips[0].billed_minor, 40);
 }
 
@@ -208,6 +208,9 @@ TEST(ChargingPricing, DegradedPolicies) {
   for (const EvidencePolicy p : {EvidencePolicy::Charge, EvidencePolicy::LowerBound, EvidencePolicy::Hold}) {
     ChargingOptions o;
     o.degraded_policy = p;
+    // Degraded by the fixes' own evidence (HPL 40 m): the fix-step path. The decoded path grades
+    // by the route's certainty, certain here (tests/libtolling/route_decoder_test.cpp).
+    o.path_method = urbantoll::charging::PathMethod::FixSteps;
     const Scene s = setup(tariff_json(kAllDay), o);
     VehicleCharger v(s.ctx, "car-1");
     const ChargeOutput out = run_trip(v, drive(*s.net, gps_ns(11, 0, 0.0), 13.0, 40.0));  // HPL 40 > 25
@@ -265,7 +268,7 @@ TEST(ChargingPricing, LongGapInsideZoneIsNotChargedAndShowsInTheDetail) {
   ASSERT_EQ(out.trips.size(), 1u);
   ASSERT_EQ(out.trips[0].gaps.size(), 1u);
   EXPECT_EQ(out.trips[0].gaps[0].reason, "too_long");
-  EXPECT_NEAR(charged_m(out), (300.0 - kZoneFrom_m) + (kZoneTo_m - 600.0), 1e-6);
+  EXPECT_NEAR(charged_m(out), (300.0 - kZoneFrom_m) + (kZoneTo_m - 600.0), 1e-4);
   ASSERT_EQ(out.records.size(), 2u);
   EXPECT_EQ(nlohmann::json::parse(out.records[0].detail_json)["gaps"].size(), 1u);
 }
@@ -355,7 +358,7 @@ TEST(ChargingPricing, LondonRouteAcrossTheCongestionChargeZone) {
   v.close(out);
   ASSERT_EQ(out.trips.size(), 1u);
   EXPECT_TRUE(out.trips[0].gaps.empty());
-  EXPECT_NEAR(out.trips[0].driven_m[0], total_m, 1e-6);
+  EXPECT_NEAR(out.trips[0].driven_m[0], total_m, 1e-3);  // positions through lat/lon: 0.01 mm each
   EXPECT_GE(out.trips[0].crossings, 1);
   EXPECT_NEAR(charged_m(out), expected_m, 0.1 * (1 + out.trips[0].crossings));
 }

@@ -14,6 +14,7 @@
 
 #include "tolling/charging/charge_fix.hpp"
 #include "tolling/map/city_map.hpp"
+#include "tolling/map/local_frame.hpp"
 #include "tolling/map/road_network.hpp"
 #include "tolling/map/topology.hpp"
 #include "tolling/zones/zone_set.hpp"
@@ -156,9 +157,17 @@ class PolygonZones : public zones::PlanarZones {
   std::vector<std::vector<Eigen::Vector2d>> polygons_;
 };
 
-/// A good fix (HPL 5 m, 9 satellites) matched to segment `id` at along_m.
+/// Sets the fix's latitude and longitude to the map point `en_m` (the route decoder reads those).
+inline void place_fix(const map::RoadNetwork& net, const Eigen::Vector2d& en_m, charging::ChargeFix& f) {
+  const gnss::Geodetic g = map::LocalFrame(net.map().origin).to_geodetic(en_m);
+  f.lat_deg = g.lat_rad / kDegRad;
+  f.lon_deg = g.lon_rad / kDegRad;
+}
+
+/// A good fix (HPL 5 m, 9 satellites) matched to segment `id` at along_m, its position on the
+/// segment's centre line plus `lateral_m` to the right of from -> to.
 inline charging::ChargeFix fix_on(const map::RoadNetwork& net, const std::string& id, double along_m,
-                                  std::int64_t time_ns) {
+                                  std::int64_t time_ns, double lateral_m = 0.0) {
   charging::ChargeFix f;
   f.time_ns = time_ns;
   f.valid = true;
@@ -167,6 +176,23 @@ inline charging::ChargeFix fix_on(const map::RoadNetwork& net, const std::string
   f.hpl_m = 5.0;
   f.nsat = 9;
   f.road_margin = 10.0;
+  if (f.segment) {
+    const std::uint32_t k = *f.segment;
+    const Eigen::Vector2d a = net.point_en(k, 0.0), b = net.point_en(k, net.segment_length_m(k));
+    const Eigen::Vector2d u = (b - a).normalized();
+    place_fix(net, net.point_en(k, along_m) + lateral_m * Eigen::Vector2d(u.y(), -u.x()), f);
+  }
+  return f;
+}
+
+/// The same with the tracking filter's horizontal velocity (east, north) [m/s].
+inline charging::ChargeFix moving_fix_on(const map::RoadNetwork& net, const std::string& id, double along_m,
+                                         std::int64_t time_ns, const Eigen::Vector2d& velocity_en_mps,
+                                         double lateral_m = 0.0) {
+  charging::ChargeFix f = fix_on(net, id, along_m, time_ns, lateral_m);
+  f.vel_e_mps = velocity_en_mps.x();
+  f.vel_n_mps = velocity_en_mps.y();
+  f.speed_mps = velocity_en_mps.norm();
   return f;
 }
 

@@ -34,6 +34,18 @@ bool parse_evidence_policy(const std::string& name, EvidencePolicy& out) {
   return false;
 }
 
+const char* to_string(PathMethod m) { return m == PathMethod::FixSteps ? "fix_steps" : "decoded"; }
+
+bool parse_path_method(const std::string& name, PathMethod& out) {
+  for (const PathMethod m : {PathMethod::Decoded, PathMethod::FixSteps}) {
+    if (name == to_string(m)) {
+      out = m;
+      return true;
+    }
+  }
+  return false;
+}
+
 std::string ChargingOptions::validate() const {
   if (!positive(trip_silence_s)) return "trip_silence_s must be > 0";
   if (!positive(max_fix_interval_s)) return "max_fix_interval_s must be > 0";
@@ -53,6 +65,11 @@ std::string ChargingOptions::validate() const {
   if (min_nsat < 0) return "min_nsat must be >= 0";
   if (min_trench_los < 0) return "min_trench_los must be >= 0";
   if (!non_negative(unknown_uncertainty_m)) return "unknown_uncertainty_m must be >= 0";
+  if (path_method != PathMethod::Decoded && path_method != PathMethod::FixSteps) return "unknown path_method";
+  if (const std::string e = route.validate(); !e.empty()) return e;
+  if (!std::isfinite(certain_margin)) return "certain_margin must be finite";
+  if (!non_negative(certain_length_m) || !non_negative(certain_length_fraction))
+    return "certain_length_m and certain_length_fraction must be >= 0";
   return {};
 }
 

@@ -207,6 +207,12 @@ void TripPricer::close(std::uint32_t zone, DailyLedger& ledger, TripSummary& sum
                             ? std::max(0.0, o.measured_m - o.uncertainty_start_m - o.uncertainty_end_m)
                             : o.measured_m;
   o.record.amount_minor = amount_minor(o.record.distance_m, o.minor_per_km);
+  // Nothing billed (a lower bound of 0 m): evidence in the trip's summary, not a charge line.
+  if (!(o.record.distance_m > 0.0)) {
+    ++summary.unbilled_stretches;
+    summary.unbilled_measured_m += o.measured_m;
+    return;
+  }
   std::int64_t capped_from = -1;
   emit(zone, o.record, ledger, summary, out, &capped_from);
   out.back().detail_json = detail(o, capped_from);

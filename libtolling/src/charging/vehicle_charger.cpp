@@ -42,6 +42,7 @@ VehicleCharger::VehicleCharger(std::shared_ptr<const ChargingContext> context, s
       vehicle_(std::move(vehicle)),
       vehicle_class_(std::move(vehicle_class)),
       path_(*checked(ctx_).network, ctx_->options),
+      decoded_(*ctx_->network, ctx_->frame, ctx_->options),
       zones_(*ctx_->network, *ctx_->zones) {
   if (vehicle_.empty()) throw std::invalid_argument("charging: empty vehicle id");
   if (vehicle_class_.empty()) vehicle_class_ = ctx_->tariff->default_vehicle_class();
@@ -60,6 +61,7 @@ void VehicleCharger::open_trip(const ChargeFix& first) {
   trip_->summary.trip = id;
   trip_->summary.start_ns = first.time_ns;
   path_.reset();
+  decoded_.reset();
   zones_.break_path();
   ledger_.forget_before(ctx_->tariff->local_day(utc_ns_from_gps_ns(first.time_ns)));
 }
@@ -73,13 +75,27 @@ FixOutcome VehicleCharger::add(const ChargeFix& fix, ChargeOutput& out) {
   TripSummary& s = trip_->summary;
   ++s.fixes;
   s.end_ns = fix.time_ns;
-  const PathStep step = path_.add(fix);
+  bool used = false;
+  if (ctx_->options.path_method == PathMethod::Decoded) {
+    steps_.clear();
+    used = decoded_.add(fix, steps_);
+    for (const PathStep& step : steps_) apply(step, out);
+  } else {
+    const PathStep step = path_.add(fix);
+    used = step.used;
+    apply(step, out);
+  }
   if (!fix.valid)
     ++s.invalid;
-  else if (!step.used)
+  else if (!used)
     ++s.unmatched;
   else
     ++s.matched;
+  return used ? FixOutcome::Used : FixOutcome::Unmatched;
+}
+
+void VehicleCharger::apply(const PathStep& step, ChargeOutput& out) {
+  TripSummary& s = trip_->summary;
   if (step.gap) {
     s.gaps.push_back(*step.gap);
     trip_->pricer.on_gap(*step.gap, ledger_, s, out.records);
@@ -87,11 +103,11 @@ FixOutcome VehicleCharger::add(const ChargeFix& fix, ChargeOutput& out) {
   }
   for (const TimedPiece& p : step.pieces) {
     s.driven_m[evidence_index(p.evidence)] += p.piece.length_m();
+    if (out.keep_route) out.route.push_back({vehicle_, s.trip, p});
     events_.clear();
     zones_.clip(p, events_);
     for (const ZoneEvent& e : events_) trip_->pricer.on_event(e, ledger_, s, out.records);
   }
-  return step.used ? FixOutcome::Used : FixOutcome::Unmatched;
 }
 
 bool VehicleCharger::tick(std::int64_t now_ns, ChargeOutput& out) {
@@ -102,6 +118,11 @@ bool VehicleCharger::tick(std::int64_t now_ns, ChargeOutput& out) {
 
 void VehicleCharger::close(ChargeOutput& out) {
   if (!trip_) return;
+  if (ctx_->options.path_method == PathMethod::Decoded) {
+    steps_.clear();
+    decoded_.finish(steps_);
+    for (const PathStep& step : steps_) apply(step, out);
+  }
   trip_->pricer.finish(ledger_, trip_->summary, out.records);
   out.trips.push_back(std::move(trip_->summary));
   trip_.reset();

@@ -43,6 +43,7 @@ class Charger {
   void forget(const std::string& vehicle, ChargeOutput& out);
 
   const ChargerCounters& counters() const { return counters_; }
+  const ChargingContext& context() const { return *ctx_; }
   std::size_t vehicles() const { return vehicles_.size(); }
 
  private:

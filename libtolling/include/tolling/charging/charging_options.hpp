@@ -4,7 +4,19 @@
 
 #include <string>
 
+#include "tolling/matching/route_decoder.hpp"
+
 namespace urbantoll::charging {
+
+/// How a trip's path is made (docs/tolling.md, "The charged path"):
+///  - decoded: the route the HMM decodes from the trip's fixes (matching::RouteDecoder), settled
+///    once the Viterbi paths agree; the path's evidence is the route's certainty;
+///  - fix_steps: each matched fix joined to the previous one along the network (the map-aided
+///    positioning's own segment labels), kept as the baseline it is compared with.
+enum class PathMethod { Decoded, FixSteps };
+const char* to_string(PathMethod m);
+/// Inverse of to_string ("decoded", "fix_steps"); false for an unknown name.
+bool parse_path_method(const std::string& name, PathMethod& out);
 
 /// What is billed of metres whose evidence is not good (docs/tolling.md, "Evidence classes and policies"):
 ///  - charge: billed as measured (status charged);
@@ -95,6 +107,21 @@ struct ChargingOptions {
   /// Uncertainty [m] deducted at a record end whose fix has no protection level (lower_bound): twice
   /// max_hpl_m, as an unknown error is not smaller than the largest one accepted as good.
   double unknown_uncertainty_m = 50.0;
+
+  /// How the path is made; the decoder's options (its max_gap_s is bridge_max_s: a longer gap
+  /// breaks the path, as with fix_steps).
+  PathMethod path_method = PathMethod::Decoded;
+  matching::RouteDecoderOptions route;
+  /// Decoded path: the log max-marginal lead of the decoded route over any other, at both ends of
+  /// a step, from which its metres are good evidence (the route is certain, whatever each fix's
+  /// protection level says). 3 (20 : 1) keeps a service road 5 m beside the main road, or the
+  /// two directions of a stopped vehicle, degraded until the fixes tell them apart.
+  double certain_margin = 3.0;
+  /// A step whose rival route (from the rival state at either end) is as long as the decoded one,
+  /// within the larger of these, has a certain length though its label is not: 2 m (a junction's
+  /// geometry) or 5 % of the step.
+  double certain_length_m = 2.0;
+  double certain_length_fraction = 0.05;
 
   /// Empty when valid, else what is wrong (the first problem found).
   std::string validate() const;

@@ -30,6 +30,10 @@ struct TripSummary {
   std::vector<PathGap> gaps;              // where the path is unknown and nothing was charged
   int crossings = 0;                      // zone entries and exits
   int records = 0;
+  /// Zone stretches billed 0 m (a lower bound below the position uncertainty): no charge line,
+  /// their count and measured metres kept here as evidence.
+  int unbilled_stretches = 0;
+  double unbilled_measured_m = 0.0;
   std::int64_t billed_minor = 0;  // charged + lower_bound + capped amounts
   std::int64_t held_minor = 0;    // amounts computed but held
 };

@@ -12,6 +12,7 @@
 #include "tolling/charging/charge_record.hpp"
 #include "tolling/charging/charging_context.hpp"
 #include "tolling/charging/daily_ledger.hpp"
+#include "tolling/charging/decoded_path.hpp"
 #include "tolling/charging/path_builder.hpp"
 #include "tolling/charging/trip_pricer.hpp"
 #include "tolling/charging/trip_summary.hpp"
@@ -20,9 +21,18 @@
 namespace urbantoll::charging {
 
 /// What the charging produced: records as they complete, summaries of the trips that closed.
+/// One piece of a vehicle's charged path (ChargeOutput::route).
+struct RouteRow {
+  std::string vehicle, trip;
+  TimedPiece piece;
+};
+
 struct ChargeOutput {
   std::vector<ChargeRecord> records;
   std::vector<TripSummary> trips;
+  /// With keep_route, every piece of the charged path in driving order (solve --route).
+  bool keep_route = false;
+  std::vector<RouteRow> route;
 };
 
 /// What became of one fix.
@@ -59,10 +69,14 @@ class VehicleCharger {
  private:
   struct Trip;
   void open_trip(const ChargeFix& first);
+  /// One step of the path into the trip: its gap, its pieces clipped to the zones and priced.
+  void apply(const PathStep& step, ChargeOutput& out);
 
   std::shared_ptr<const ChargingContext> ctx_;
   std::string vehicle_, vehicle_class_;
   PathBuilder path_;
+  DecodedPath decoded_;
+  std::vector<PathStep> steps_;  // scratch
   ZoneTracker zones_;
   DailyLedger ledger_;
   std::unique_ptr<Trip> trip_;
