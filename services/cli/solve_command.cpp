@@ -50,6 +50,7 @@ struct SolveArgs {
   service::PositioningSettings positioning;  // the options `serve` shares (common/positioning_settings)
   service::ChargingSettings charging;        // likewise (common/charging_settings)
   std::string charges;                       // charges.csv, empty = none
+  std::string route;                         // the charged path's pieces (CSV), empty = none
 };
 
 /// What the Urban Trench did with a satellite.
@@ -153,14 +154,18 @@ struct SolveShared {
   gnss::NavStore nav;
   std::shared_ptr<const trench::SectionIndex> sections;
   std::shared_ptr<const map::RoadNetwork> roads;
+  bool map_aided = true;  // --map-aid: the roads aid the positioning, not only the charging
 };
 
 /// The charges of a run (--zones, --tariffs, --charges): every vehicle's final fixes, in time
 /// order, through the same charging as `serve`; charges.csv at the end.
 class SolveCharges {
  public:
-  SolveCharges(std::shared_ptr<const charging::ChargingContext> context, std::string path)
-      : charger_(std::move(context)), path_(std::move(path)) {}
+  SolveCharges(std::shared_ptr<const charging::ChargingContext> context, std::string path,
+               std::string route_path)
+      : charger_(std::move(context)), path_(std::move(path)), route_path_(std::move(route_path)) {
+    out_.keep_route = !route_path_.empty();
+  }
   void add(const std::string& vehicle, const gnss::Fix& fix) {
     charger_.add(vehicle, service::to_charge_fix(fix), out_);
   }
@@ -172,6 +177,24 @@ class SolveCharges {
     service::write_charges_csv(f, out_.records);
     f.flush();
     if (!f) throw std::runtime_error("write error on " + path_);
+    if (!route_path_.empty()) write_route();
+  }
+  /// --route: the charged path, a line per piece in driving order.
+  void write_route() const {
+    std::ofstream f(route_path_);
+    if (!f) throw std::runtime_error("cannot write " + route_path_);
+    f << "vehicle,trip,segment,from_along_m,to_along_m,start_ns,end_ns,evidence\n";
+    char buf[96];
+    for (const auto& r : out_.route) {
+      std::snprintf(buf, sizeof buf, "%.3f,%.3f,%lld,%lld,", r.piece.piece.from_along_m,
+                    r.piece.piece.to_along_m, static_cast<long long>(r.piece.start_ns),
+                    static_cast<long long>(r.piece.end_ns));
+      f << service::csv_field(r.vehicle) << ',' << service::csv_field(r.trip) << ','
+        << service::csv_field(charger_.context().network->segment(r.piece.piece.key).id) << ',' << buf
+        << charging::to_string(r.piece.evidence) << '\n';
+    }
+    f.flush();
+    if (!f) throw std::runtime_error("write error on " + route_path_);
   }
   void print_summary() const {
     const auto& c = charger_.counters();
@@ -195,7 +218,7 @@ class SolveCharges {
  private:
   charging::Charger charger_;
   charging::ChargeOutput out_;
-  std::string path_;
+  std::string path_, route_path_;
 };
 
 /// Called with each final fix (after the decoder's revision), in time order per vehicle.
@@ -205,11 +228,12 @@ void solve_file(const SolveShared& sh, const SolveInput& in, FixWriter* writer, 
                 ProgressBar& bar, std::uint64_t bytes_before, SolveTally& tally, const FinalFix& final_fix) {
   const SolveArgs& a = sh.args;
   gnss::PositioningPipeline pipeline(sh.options, sh.thresholds);
-  const gnss::SolveContext context{sh.smartloc ? nullptr : &sh.nav, sh.sections.get(), sh.roads.get()};
+  const map::RoadNetwork* aiding = sh.map_aided ? sh.roads.get() : nullptr;
+  const gnss::SolveContext context{sh.smartloc ? nullptr : &sh.nav, sh.sections.get(), aiding};
   gnss::ObsEpoch epoch;
   // Map-aided fixes wait for the decoder's revision (its lag) before they are written.
   struct NoTag {};
-  service::RevisedFixes<NoTag> held(service::road_lag_epochs(sh.options, sh.roads != nullptr));
+  service::RevisedFixes<NoTag> held(service::road_lag_epochs(sh.options, aiding != nullptr));
   auto write = [&](const gnss::Fix& f, NoTag&) {
     if (writer) writer->write(f, in.vehicle);
     residuals.write(f);
@@ -307,6 +331,7 @@ int run_solve(const SolveArgs& a) {
   if (!a.positioning.roads.empty()) {
     std::string summary;
     sh.roads = service::load_road_network(a.positioning.roads, sh.sections, &summary);
+    sh.map_aided = a.positioning.map_aided(a.charging.enabled());
     if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
   }
   // A folder's vehicles share one fixes file, with a trailing vehicle column; without --out, a
@@ -323,8 +348,8 @@ int run_solve(const SolveArgs& a) {
   if (a.charging.enabled() || !a.charges.empty()) {
     if (a.charges.empty()) throw std::invalid_argument("--zones and --tariffs need --charges FILE");
     std::string summary;
-    charges =
-        std::make_unique<SolveCharges>(service::load_charging(a.charging, sh.roads, &summary), a.charges);
+    charges = std::make_unique<SolveCharges>(service::load_charging(a.charging, sh.roads, &summary),
+                                             a.charges, a.route);
     if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
   }
   FinalFix final_fix;
@@ -374,6 +399,9 @@ std::function<int()> add_solve_command(CLI::App& app) {
   for (const auto& o : charging) o.add_flag(*s, *args);
   s->add_option("--charges", args->charges,
                 "With --zones and --tariffs: write the charges here (CSV, the columns of `audit charges`)");
+  s->add_option("--route", args->route,
+                "With --charges: write the charged path here (CSV: vehicle,trip,segment,from_along_m,"
+                "to_along_m,start_ns,end_ns,evidence; a line per piece in driving order)");
   s->add_option("--residuals", args->residuals, "Also write per-satellite residuals (CSV) to this file");
   s->add_flag("--quiet", args->quiet, "No summary on stderr");
   // Evaluation only (docs/results/map-matching.md, the paper's Figs. 3-4); not part of the contract.

@@ -21,6 +21,12 @@ charging::ChargingOptions to_charging_options(const ChargingSettings& s) {
     throw std::invalid_argument("--degraded must be charge, lower_bound or hold, not '" + s.degraded + "'");
   if (!charging::parse_evidence_policy(s.bridged, o.bridged_policy))
     throw std::invalid_argument("--bridged must be charge, lower_bound or hold, not '" + s.bridged + "'");
+  if (!charging::parse_path_method(s.path, o.path_method))
+    throw std::invalid_argument("--charge-path must be decoded or fix_steps, not '" + s.path + "'");
+  o.route.sigma_m = s.route_sigma_m;
+  o.route.beta_m = s.route_beta_m;
+  o.route.heading_kappa = s.route_heading_kappa;
+  o.certain_margin = s.certain_margin;
   if (const std::string why = o.validate(); !why.empty()) throw std::invalid_argument(why);
   return o;
 }

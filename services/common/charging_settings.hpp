@@ -24,6 +24,11 @@ struct ChargingSettings {
   int min_trench_los = charging::ChargingOptions{}.min_trench_los;
   std::string degraded = charging::to_string(charging::ChargingOptions{}.degraded_policy);
   std::string bridged = charging::to_string(charging::ChargingOptions{}.bridged_policy);
+  std::string path = charging::to_string(charging::ChargingOptions{}.path_method);
+  double route_sigma_m = charging::ChargingOptions{}.route.sigma_m;
+  double route_beta_m = charging::ChargingOptions{}.route.beta_m;
+  double route_heading_kappa = charging::ChargingOptions{}.route.heading_kappa;
+  double certain_margin = charging::ChargingOptions{}.certain_margin;
   bool enabled() const { return !zones.empty() || !tariffs.empty(); }
 };
 
@@ -76,6 +81,20 @@ std::vector<Option<Config>> charging_options(Access access) {
                                   field(&S::degraded)),
       option<Config, std::string>("bridged", "With --zones: bridged metres: charge | lower_bound | hold",
                                   field(&S::bridged)),
+      option<Config, std::string>("charge-path",
+                                  "With --zones: the charged path: decoded (the route HMM) | fix_steps "
+                                  "(the baseline: matched fixes joined along the network)",
+                                  field(&S::path)),
+      option<Config, double>("route-sigma", "With --zones: route decoder, fix-to-road sigma [m]",
+                             field(&S::route_sigma_m)),
+      option<Config, double>("route-beta", "With --zones: route decoder, route-vs-travelled scale [m]",
+                             field(&S::route_beta_m)),
+      option<Config, double>("route-heading-kappa",
+                             "With --zones: route decoder, heading concentration (0 = off)",
+                             field(&S::route_heading_kappa)),
+      option<Config, double>("certain-margin",
+                             "With --zones: decoded route lead (log) from which its metres are good evidence",
+                             field(&S::certain_margin)),
   };
 }
 

@@ -60,4 +60,11 @@ gnss::PipelineOptions to_pipeline_options(const PositioningSettings& a) {
   return o;
 }
 
+bool PositioningSettings::map_aided(bool charging) const {
+  if (map_aid == "on") return true;
+  if (map_aid == "off") return false;
+  if (map_aid == "auto") return !charging;
+  throw std::invalid_argument("--map-aid must be on, off or auto, not '" + map_aid + "'");
+}
+
 }  // namespace urbantoll::service

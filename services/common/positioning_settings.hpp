@@ -39,6 +39,14 @@ struct PositioningSettings {
   int road_candidates = gnss::MapAidedOptions{}.max_candidates;
   std::string drive_side = gnss::MapAidedOptions{}.drive_on_right ? "right" : "left";
   int road_lag = gnss::MapAidedOptions{}.decoder.lag_epochs;
+  /// on: the roads aid the positioning (and are the charging's map); off: the roads only serve
+  /// the charging's route decoder, which then reads fixes made without the map; auto: off when
+  /// charging, else on (the route decoder recovers more of the route from fixes made without the
+  /// map: docs/results/map-matching.md).
+  std::string map_aid = "auto";
+  /// Whether the positioning uses the roads (--map-aid), given whether the run charges; throws
+  /// std::invalid_argument for a value other than on / off / auto.
+  bool map_aided(bool charging) const;
 };
 
 /// Maps the settings onto the pipeline's options; throws std::invalid_argument for a name that is
@@ -101,9 +109,14 @@ std::vector<Option<Config>> positioning_options(Access access) {
                              field(&S::road_radius_m)),
       option<Config, int>("road-candidates", "With --roads: candidate segments per epoch at most",
                           field(&S::road_candidates)),
-      option<Config, int>("road-lag",
-                          "With --roads and the decoder: epochs a segment decision waits for the road taken after it",
-                          field(&S::road_lag)),
+      option<Config, int>(
+          "road-lag",
+          "With --roads and the decoder: epochs a segment decision waits for the road taken after it",
+          field(&S::road_lag)),
+      option<Config, std::string>("map-aid",
+                                  "With --roads: on (the roads aid the positioning) | off (they serve the "
+                                  "charging only) | auto (off when charging, else on)",
+                                  field(&S::map_aid)),
       option<Config, std::string>("drive-side", "With --roads: right | left (which half of a two-way road)",
                                   field(&S::drive_side)),
   };

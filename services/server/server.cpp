@@ -180,8 +180,9 @@ Server::Server(const ServerConfig& cfg)
   if (admission_.enabled())
     spdlog::info("serve: allow-list {}: {} vehicles admitted", cfg.allow_list, admission_.size());
   ctx_.sections = sections_.get();
-  ctx_.roads = roads_.get();
-  ctx_.road_lag = service::road_lag_epochs(ctx_.pipeline_options, roads_ != nullptr);
+  // --map-aid off: the roads are the charging's map only; the positioning works without them.
+  ctx_.roads = cfg.positioning.map_aided(charging_ != nullptr) ? roads_.get() : nullptr;
+  ctx_.road_lag = service::road_lag_epochs(ctx_.pipeline_options, ctx_.roads != nullptr);
   ctx_.admission = &admission_;
   ctx_.writers = &writers_;
   ctx_.metrics = &metrics_;
