@@ -344,4 +344,83 @@ TEST(MapFootprint, CleanerOrientsRepairsAndDrops) {
   EXPECT_EQ(cleaner.clean(line).status, urbantoll::map::FootprintStatus::Degenerate);
 }
 
+// The classes and access tags a car may not drive are left out (docs/map-import.md, "Roads"); the
+// most specific access tag decides (motorcar over motor_vehicle over vehicle over access).
+const char* kAccessOsm = R"(<?xml version="1.0" encoding="UTF-8"?>
+<osm version="0.6">
+  <node id="1" lat="48.0000" lon="2.0000"/>
+  <node id="2" lat="48.0000" lon="2.0010"/>
+  <way id="1"><nd ref="1"/><nd ref="2"/><tag k="highway" v="footway"/></way>
+  <way id="2"><nd ref="1"/><nd ref="2"/><tag k="highway" v="cycleway"/></way>
+  <way id="3"><nd ref="1"/><nd ref="2"/><tag k="highway" v="path"/></way>
+  <way id="4"><nd ref="1"/><nd ref="2"/><tag k="highway" v="steps"/></way>
+  <way id="5"><nd ref="1"/><nd ref="2"/><tag k="highway" v="pedestrian"/></way>
+  <way id="6"><nd ref="1"/><nd ref="2"/><tag k="highway" v="bridleway"/></way>
+  <way id="7"><nd ref="1"/><nd ref="2"/><tag k="highway" v="platform"/></way>
+  <way id="8"><nd ref="1"/><nd ref="2"/><tag k="highway" v="corridor"/></way>
+  <way id="9"><nd ref="1"/><nd ref="2"/><tag k="highway" v="construction"/><tag k="construction" v="primary"/></way>
+  <way id="10"><nd ref="1"/><nd ref="2"/><tag k="highway" v="proposed"/></way>
+  <way id="11"><nd ref="1"/><nd ref="2"/><tag k="highway" v="raceway"/></way>
+  <way id="12"><nd ref="1"/><nd ref="2"/><tag k="highway" v="bus_guideway"/></way>
+  <way id="13"><nd ref="1"/><nd ref="2"/><tag k="highway" v="escape"/></way>
+  <way id="14"><nd ref="1"/><nd ref="2"/><tag k="highway" v="busway"/></way>
+  <way id="20"><nd ref="1"/><nd ref="2"/><tag k="highway" v="residential"/><tag k="access" v="no"/></way>
+  <way id="21"><nd ref="1"/><nd ref="2"/><tag k="highway" v="service"/><tag k="access" v="private"/></way>
+  <way id="22"><nd ref="1"/><nd ref="2"/><tag k="highway" v="residential"/><tag k="motor_vehicle" v="no"/></way>
+  <way id="23"><nd ref="1"/><nd ref="2"/><tag k="highway" v="residential"/><tag k="motorcar" v="no"/></way>
+  <way id="24"><nd ref="1"/><nd ref="2"/><tag k="highway" v="tertiary"/><tag k="vehicle" v="no"/></way>
+  <way id="25"><nd ref="1"/><nd ref="2"/><tag k="highway" v="primary"/><tag k="motor_vehicle" v="yes"/><tag k="motorcar" v="no"/></way>
+  <way id="30"><nd ref="1"/><nd ref="2"/><tag k="highway" v="service"/></way>
+  <way id="31"><nd ref="1"/><nd ref="2"/><tag k="highway" v="service"/><tag k="service" v="parking_aisle"/></way>
+  <way id="32"><nd ref="1"/><nd ref="2"/><tag k="highway" v="service"/><tag k="access" v="no"/><tag k="motorcar" v="yes"/></way>
+  <way id="33"><nd ref="1"/><nd ref="2"/><tag k="highway" v="living_street"/><tag k="motor_vehicle" v="destination"/></way>
+  <way id="34"><nd ref="1"/><nd ref="2"/><tag k="highway" v="residential"/><tag k="access" v="no"/><tag k="bus" v="yes"/></way>
+</osm>
+)";
+
+TEST(MapOsmImport, CarsDriveOnlyDrivableClassesOpenToThem) {
+  const std::string path = write_temp("access.osm", kAccessOsm);
+  ImportReport r;
+  const CityMap map = load_osm(path, {}, &r);
+  SCOPED_TRACE(r.to_string());
+  std::set<std::int64_t> ways;
+  for (const auto& s : map.segments) ways.insert(s.way_id);
+  EXPECT_EQ(ways, (std::set<std::int64_t>{30, 31, 32, 33}));
+  EXPECT_EQ(r.highway_ways_read, 25);
+  EXPECT_EQ(r.ways_not_drivable, 14);
+  EXPECT_EQ(r.ways_no_access, 7);  // 20-25 and 34 (bus=yes opens it to buses only)
+  EXPECT_EQ(r.ways_kept, 4);
+
+  OsmImportOptions all;
+  all.include_private_access = true;
+  ImportReport r2;
+  (void)load_osm(path, all, &r2);
+  EXPECT_EQ(r2.ways_no_access, 0);
+  EXPECT_EQ(r2.ways_kept, 11);
+}
+
+TEST(MapOsmImport, HighwayUseAndCarAccess) {
+  using urbantoll::map::car_access_closed;
+  using urbantoll::map::highway_use;
+  using urbantoll::map::HighwayUse;
+  for (const char* c : {"motorway", "trunk_link", "primary", "secondary_link", "tertiary", "unclassified",
+                        "residential", "living_street", "service"})
+    EXPECT_EQ(highway_use(c), HighwayUse::Drivable) << c;
+  for (const char* c :
+       {"footway", "cycleway", "path", "steps", "pedestrian", "bridleway", "platform", "corridor",
+        "construction", "proposed", "raceway", "bus_guideway", "busway", "escape"})
+    EXPECT_EQ(highway_use(c), HighwayUse::NotForCars) << c;
+  for (const char* c : {"track", "road", "scene", ""}) EXPECT_EQ(highway_use(c), HighwayUse::Unknown) << c;
+  EXPECT_FALSE(car_access_closed("", "", "", ""));
+  EXPECT_TRUE(car_access_closed("no", "", "", ""));
+  EXPECT_TRUE(car_access_closed("private", "", "", ""));
+  EXPECT_FALSE(car_access_closed("yes", "", "", ""));
+  EXPECT_TRUE(car_access_closed("", "no", "", ""));
+  EXPECT_TRUE(car_access_closed("", "", "no", ""));
+  EXPECT_TRUE(car_access_closed("", "", "", "no"));
+  EXPECT_FALSE(car_access_closed("no", "", "", "yes"));
+  EXPECT_FALSE(car_access_closed("private", "no", "destination", ""));
+  EXPECT_TRUE(car_access_closed("", "", "yes", "no"));
+}
+
 }  // namespace

@@ -270,8 +270,9 @@ class Collector : public osmium::handler::Handler {
       ++report_.ways_area;
       return;
     }
-    const std::string access = tag(tags, "access");
-    if (!options_.include_private_access && (access == "no" || access == "private")) {
+    if (!options_.include_private_access &&
+        car_access_closed(tag(tags, "access"), tag(tags, "vehicle"), tag(tags, "motor_vehicle"),
+                          tag(tags, "motorcar"))) {
       ++report_.ways_no_access;
       return;
     }
@@ -524,6 +525,24 @@ void build_buildings(const std::vector<PendingBuilding>& pending, const EnuConve
 }
 
 }  // namespace
+
+HighwayUse highway_use(std::string_view highway) {
+  if (class_defaults(base_class(highway)) != nullptr) return HighwayUse::Drivable;
+  static constexpr std::array<std::string_view, 19> kNotForCars{
+      "footway",  "cycleway",     "path",      "steps",   "pedestrian",   "bridleway", "platform",
+      "corridor", "construction", "proposed",  "raceway", "bus_guideway", "busway",    "escape",
+      "elevator", "via_ferrata",  "abandoned", "disused", "razed"};
+  return std::find(kNotForCars.begin(), kNotForCars.end(), highway) != kNotForCars.end()
+             ? HighwayUse::NotForCars
+             : HighwayUse::Unknown;
+}
+
+bool car_access_closed(std::string_view access, std::string_view vehicle, std::string_view motor_vehicle,
+                       std::string_view motorcar) {
+  for (const std::string_view v : {motorcar, motor_vehicle, vehicle, access})
+    if (!v.empty()) return v == "no" || v == "private";
+  return false;
+}
 
 std::string ImportReport::to_string() const {
   std::ostringstream o;

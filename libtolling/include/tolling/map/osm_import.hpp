@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "gnss/frames/frames.hpp"
 #include "tolling/map/city_map.hpp"
@@ -16,7 +17,7 @@ struct OsmImportOptions {
   /// at default_origin_height_m.
   std::optional<gnss::Geodetic> origin;
   double default_origin_height_m = 0.0;
-  bool include_private_access = false;      // import access=no/private ways too
+  bool include_private_access = false;      // import ways closed to cars by access tags too
   double storey_height_m = 3.0;             // building:levels (+ roof:levels) x storey height
   bool count_roof_levels = true;            // add roof:levels to building:levels
   double default_building_height_m = 10.0;  // per-city default when no height/levels tag
@@ -36,7 +37,8 @@ struct ImportReport {
   std::int64_t ways_kept = 0;             // drivable ways that produced at least one segment
   std::int64_t ways_not_drivable = 0;     // highway class not in the drivable list
   std::int64_t ways_area = 0;             // area=yes
-  std::int64_t ways_no_access = 0;        // access=no/private (when not included)
+  std::int64_t ways_no_access = 0;        // closed to cars: access/vehicle/motor_vehicle/motorcar
+                                          // no or private (when not included), see car_access_closed
   std::int64_t ways_missing_nodes = 0;    // drivable ways referencing nodes absent from the file
   std::int64_t ways_without_segment = 0;  // drivable ways left with no segment
   std::int64_t segments = 0;
@@ -62,6 +64,21 @@ struct ImportReport {
 
   std::string to_string() const;
 };
+
+/// What an OSM `highway` class is to a car. Drivable: the classes the import keeps (motorway, trunk,
+/// primary, secondary, tertiary, unclassified, residential, living_street, service, and the first
+/// six with "_link"). NotForCars: classes no car may drive (footway, cycleway, path, steps,
+/// pedestrian, bridleway, platform, corridor, construction, proposed, raceway, bus_guideway,
+/// busway, escape, elevator, via_ferrata, abandoned, disused, razed). Unknown: anything else ("track",
+/// "road", a synthetic scene's "scene", no class): the import leaves it out, a roads GeoJSON keeps it.
+enum class HighwayUse { Drivable, NotForCars, Unknown };
+HighwayUse highway_use(std::string_view highway);
+
+/// Whether OSM access tags close a way to cars: the most specific of `motorcar`, `motor_vehicle`,
+/// `vehicle`, `access` that is given (OSM's access hierarchy: `access=no` + `motorcar=yes` is open)
+/// is "no" or "private". Arguments: the tags' values, empty when absent.
+bool car_access_closed(std::string_view access, std::string_view vehicle, std::string_view motor_vehicle,
+                       std::string_view motorcar);
 
 /// Reads an OSM file (XML .osm, or any format libosmium reads: .osm.pbf, .osm.bz2, .osm.gz).
 /// Ids may be negative (objects an editor has not uploaded yet: segment ids "-12:0") and the objects
