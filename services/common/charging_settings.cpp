@@ -1,6 +1,5 @@
 #include "common/charging_settings.hpp"
 
-#include <set>
 #include <stdexcept>
 
 #include "tolling/tariff/tariff.hpp"
@@ -32,22 +31,49 @@ void check_charging(const ChargingSettings& s, bool have_roads) {
   (void)to_charging_options(s);
 }
 
+namespace {
+
+std::string quoted_list(const std::vector<std::string>& ids) {
+  std::string out;
+  for (const auto& id : ids) out += (out.empty() ? "'" : ", '") + id + "'";
+  return out;
+}
+
+/// At most `max` ids, then how many more.
+std::string id_list(const std::vector<std::string>& ids, std::size_t max = 20) {
+  std::string out;
+  for (std::size_t i = 0; i < ids.size() && i < max; ++i) out += (i == 0 ? "" : ", ") + ids[i];
+  if (ids.size() > max) out += ", ... (" + std::to_string(ids.size() - max) + " more)";
+  return out.empty() ? "no zone" : out;
+}
+
+/// A zone the tariff prices but the zones file lacks would never be charged: refused.
+void check_tariff_zones(const zones::ZoneSet& zone_set, const tariff::Tariff& tariff,
+                        const ChargingSettings& s) {
+  std::vector<std::string> missing;
+  for (const auto& id : tariff.zone_ids())
+    if (zone_set.find(id) < 0) missing.push_back(id);
+  if (missing.empty()) return;
+  std::vector<std::string> defined;
+  for (const auto& z : zone_set.zones()) defined.push_back(z.id);
+  throw std::runtime_error("tariff " + s.tariffs + ": " + (missing.size() == 1 ? "zone " : "zones ") +
+                           quoted_list(missing) + (missing.size() == 1 ? " is" : " are") +
+                           " not in zones file " + s.zones + " (it defines: " + id_list(defined) + ")");
+}
+
+}  // namespace
+
 std::shared_ptr<const charging::ChargingContext> load_charging(
     const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network, std::string* summary) {
   check_charging(s, network != nullptr);
   const charging::ChargingOptions options = to_charging_options(s);
   const zones::ZoneSet zone_set = zones::ZoneSet::load(s.zones);
   auto tariff = std::make_shared<const tariff::Tariff>(tariff::Tariff::load(s.tariffs));
+  check_tariff_zones(zone_set, *tariff, s);
   auto context = charging::make_charging_context(std::move(network), zone_set, tariff, options);
   if (summary) {
-    std::set<std::string> have;
-    for (const auto& z : zone_set.zones()) have.insert(z.id);
-    std::string missing;
-    for (const auto& id : tariff->zone_ids())
-      if (!have.count(id)) missing += (missing.empty() ? "" : ", ") + id;
     *summary = s.zones + ": " + std::to_string(zone_set.zones().size()) + " zones; tariff " + s.tariffs +
                " (" + tariff->currency() + ")";
-    if (!missing.empty()) *summary += "; tariff zones not in the zones file (never charged): " + missing;
   }
   return context;
 }

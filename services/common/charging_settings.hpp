@@ -37,9 +37,10 @@ void check_charging(const ChargingSettings& s, bool have_roads);
 
 /// Loads the zones and the tariff and makes the context over `network`. Throws
 /// std::invalid_argument when only one of zones / tariffs is given or there is no network (charging
-/// follows the matched road path: --roads is required), and the files' own located errors.
-/// `summary` (optional) gets one line for the log: zones, tariff, and tariff zones the zones file
-/// lacks.
+/// follows the matched road path: --roads is required), the files' own located errors, and
+/// std::runtime_error for a zone the tariff prices that the zones file lacks (it could never be
+/// charged: both files, the missing ids and the ids the file defines). `summary` (optional) gets
+/// one line for the log: zones, tariff.
 std::shared_ptr<const charging::ChargingContext> load_charging(
     const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network,
     std::string* summary = nullptr);

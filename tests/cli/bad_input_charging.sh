@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Charging input that could never charge anything is refused with a message naming the files, in
-# `solve` (exit 1) and `serve` (refuses to start): a roads file with no drivable road (footways
-# only, an empty GeoJSON).
+# `solve` (exit 1) and `serve` (refuses to start): a tariff zone the zones file lacks, a roads file
+# with no drivable road (footways only, an empty GeoJSON).
 # Usage: bad_input_charging.sh BIN_DIR DATA_DIR
 set -euo pipefail
 bin=$1
@@ -44,6 +44,36 @@ open(sys.argv[2], 'w').write('\n'.join(lines[:ep[5]]) + '\n')
 PY
 solve=("$bin/urbantoll" solve --obs "$work/short.obs" --nav "$nav" --quiet --out "$work/fixes.csv")
 serve=("$bin/urbantoll" serve --domain $domain --db "$work/serve.db" --metrics-port 0 --duration 1)
+
+# 1. A tariff zone that is not in the zones file: named with both files and the ids the file has.
+python3 - "$tariff" "$work/t.json" << 'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))
+t["zones"] = {"ccz": t["zones"]["london-ccz"]}
+json.dump(t, open(sys.argv[2], "w"), indent=1)
+PY
+python3 - "$ccz" "$work/z.geojson" << 'PY'
+import json, sys
+z = json.load(open(sys.argv[1]))
+for f in z["features"]:
+    f["properties"]["id"] = "london-ccz"
+json.dump(z, open(sys.argv[2], "w"))
+PY
+missing="tariff $work/t.json: zone 'ccz' is not in zones file $work/z.geojson \(it defines: london-ccz\)"
+expect_error "solve: tariff zone not in the zones file" "$missing" \
+  "${solve[@]}" --roads "$osm" --zones "$work/z.geojson" --tariffs "$work/t.json" --charges "$work/c.csv"
+[ ! -s "$work/c.csv" ] && ok "solve: no charges.csv written" || bad "solve wrote $work/c.csv"
+expect_error "serve: tariff zone not in the zones file" "$missing" \
+  "${serve[@]}" --roads "$osm" --zones "$work/z.geojson" --tariffs "$work/t.json"
+python3 - "$work/t.json" "$work/t2.json" << 'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))
+t["zones"]["lez"] = t["zones"]["ccz"]
+json.dump(t, open(sys.argv[2], "w"), indent=1)
+PY
+expect_error "solve: two tariff zones not in the zones file" \
+  "tariff $work/t2.json: zones 'ccz', 'lez' are not in zones file $work/z.geojson \(it defines: london-ccz\)" \
+  "${solve[@]}" --roads "$osm" --zones "$work/z.geojson" --tariffs "$work/t2.json" --charges "$work/c.csv"
 
 # 2. Roads files with no drivable road.
 cat > "$work/footways.osm" << 'OSM'
