@@ -323,9 +323,11 @@ int run_solve(const SolveArgs& a) {
   if (a.charging.enabled() || !a.charges.empty()) {
     if (a.charges.empty()) throw std::invalid_argument("--zones and --tariffs need --charges FILE");
     std::string summary;
-    charges =
-        std::make_unique<SolveCharges>(service::load_charging(a.charging, sh.roads, &summary), a.charges);
+    std::vector<std::string> warnings;
+    charges = std::make_unique<SolveCharges>(
+        service::load_charging(a.charging, sh.roads, a.positioning.roads, &summary, &warnings), a.charges);
     if (!a.quiet) std::fprintf(stderr, "solve: %s\n", summary.c_str());
+    for (const auto& w : warnings) std::fprintf(stderr, "solve: warning: %s\n", w.c_str());
   }
   FinalFix final_fix;
   if (charges)

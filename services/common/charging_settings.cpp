@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "tolling/tariff/tariff.hpp"
+#include "tolling/zones/zone_coverage.hpp"
 #include "tolling/zones/zone_set.hpp"
 
 namespace urbantoll::service {
@@ -61,19 +62,62 @@ void check_tariff_zones(const zones::ZoneSet& zone_set, const tariff::Tariff& ta
                            " not in zones file " + s.zones + " (it defines: " + id_list(defined) + ")");
 }
 
+/// The priced zones no road enters: none at all is refused (nothing could be charged), some are
+/// warned about.
+std::vector<std::string> check_coverage(const zones::ZoneSet& zone_set, const charging::ChargingContext& ctx,
+                                        const ChargingSettings& s, const std::string& roads_path) {
+  const zones::RoadCoverage c = zones::road_coverage(zone_set, *ctx.zones, ctx.network->map());
+  std::vector<std::string> priced;
+  std::vector<std::size_t> missed;  // zone indices
+  zones::LonLatBox priced_box;
+  for (const auto& id : ctx.tariff->zone_ids()) {
+    const int z = zone_set.find(id);
+    if (z < 0) continue;  // refused by check_tariff_zones before
+    const auto zi = static_cast<std::size_t>(z);
+    priced.push_back(id);
+    const zones::LonLatBox b = zones::lon_lat_box(zone_set.zones()[zi]);
+    if (!b.empty()) {
+      priced_box.add(b.west_deg, b.south_deg);
+      priced_box.add(b.east_deg, b.north_deg);
+    }
+    if (!c.reached[zi]) missed.push_back(zi);
+  }
+  if (missed.empty()) return {};
+  if (missed.size() == priced.size()) {
+    throw std::runtime_error(
+        "zones file " + s.zones + " meets no road of " + roads_path + ": the zones the tariff " + s.tariffs +
+        " prices (" + id_list(priced) + ") lie in " + priced_box.to_string() + ", the roads in " +
+        c.roads_box.to_string() + " (degrees)" +
+        (priced_box.intersects(c.roads_box) ? ", the boxes overlap but no road segment runs inside a zone"
+                                            : "") +
+        "; nothing could be charged");
+  }
+  std::vector<std::string> warnings;
+  for (const std::size_t z : missed)
+    warnings.push_back("zones file " + s.zones + ": zone '" + zone_set.zones()[z].id + "' (" +
+                       zones::lon_lat_box(zone_set.zones()[z]).to_string() + ") meets no road of " +
+                       roads_path + " (" + c.roads_box.to_string() + "): it is never charged");
+  return warnings;
+}
+
 }  // namespace
 
 std::shared_ptr<const charging::ChargingContext> load_charging(
-    const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network, std::string* summary) {
+    const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network, const std::string& roads_path,
+    std::string* summary, std::vector<std::string>* warnings) {
   check_charging(s, network != nullptr);
   const charging::ChargingOptions options = to_charging_options(s);
   const zones::ZoneSet zone_set = zones::ZoneSet::load(s.zones);
   auto tariff = std::make_shared<const tariff::Tariff>(tariff::Tariff::load(s.tariffs));
   check_tariff_zones(zone_set, *tariff, s);
   auto context = charging::make_charging_context(std::move(network), zone_set, tariff, options);
+  const std::vector<std::string> missed = check_coverage(zone_set, *context, s, roads_path);
+  if (warnings) warnings->insert(warnings->end(), missed.begin(), missed.end());
   if (summary) {
     *summary = s.zones + ": " + std::to_string(zone_set.zones().size()) + " zones; tariff " + s.tariffs +
                " (" + tariff->currency() + ")";
+    if (!warnings)
+      for (const auto& w : missed) *summary += "; " + w;
   }
   return context;
 }

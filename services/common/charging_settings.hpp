@@ -35,15 +35,18 @@ charging::ChargingOptions to_charging_options(const ChargingSettings& s);
 /// (`have_roads`: charges follow the matched road path) and valid options; std::invalid_argument.
 void check_charging(const ChargingSettings& s, bool have_roads);
 
-/// Loads the zones and the tariff and makes the context over `network`. Throws
-/// std::invalid_argument when only one of zones / tariffs is given or there is no network (charging
-/// follows the matched road path: --roads is required), the files' own located errors, and
-/// std::runtime_error for a zone the tariff prices that the zones file lacks (it could never be
-/// charged: both files, the missing ids and the ids the file defines). `summary` (optional) gets
-/// one line for the log: zones, tariff.
+/// Loads the zones and the tariff and makes the context over `network` (read from `roads_path`,
+/// named in messages). Throws std::invalid_argument when only one of zones / tariffs is given or
+/// there is no network (charging follows the matched road path: --roads is required), the files'
+/// own located errors, and std::runtime_error for input that could never be charged: a zone the
+/// tariff prices that the zones file lacks (both files, the missing ids and the ids the file
+/// defines), or no zone the tariff prices with a road of the network inside it (a zones file for
+/// another city: both files and their lon/lat boxes). `summary` (optional) gets one line for the
+/// log: zones, tariff. `warnings` (optional) gets one line per priced zone no road enters while
+/// others do (those are charged as usual); without `warnings` they are appended to the summary.
 std::shared_ptr<const charging::ChargingContext> load_charging(
-    const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network,
-    std::string* summary = nullptr);
+    const ChargingSettings& s, std::shared_ptr<const map::RoadNetwork> network, const std::string& roads_path,
+    std::string* summary = nullptr, std::vector<std::string>* warnings = nullptr);
 
 template <class Config, class Access>
 std::vector<Option<Config>> charging_options(Access access) {

@@ -67,9 +67,12 @@ std::shared_ptr<const charging::ChargingContext> load_charging(
     const ServerConfig& cfg, std::shared_ptr<const map::RoadNetwork> roads) {
   if (!cfg.charging.enabled()) return nullptr;
   std::string summary;
-  auto context = service::load_charging(cfg.charging, std::move(roads), &summary);
+  std::vector<std::string> warnings;
+  auto context =
+      service::load_charging(cfg.charging, std::move(roads), cfg.positioning.roads, &summary, &warnings);
   spdlog::info("serve: charging: {}; degraded {}, bridged {}, trip silence {} s", summary,
                cfg.charging.degraded, cfg.charging.bridged, cfg.charging.trip_silence_s);
+  for (const auto& w : warnings) spdlog::warn("serve: charging: {}", w);
   return context;
 }
 

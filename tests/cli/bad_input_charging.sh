@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Charging input that could never charge anything is refused with a message naming the files, in
 # `solve` (exit 1) and `serve` (refuses to start): a tariff zone the zones file lacks, a roads file
-# with no drivable road (footways only, an empty GeoJSON).
+# with no drivable road (footways only, an empty GeoJSON), zones of another city or that no road
+# enters. When only some of the priced zones miss the roads, each is a warning and the run goes on.
 # Usage: bad_input_charging.sh BIN_DIR DATA_DIR
 set -euo pipefail
 bin=$1
@@ -119,6 +120,55 @@ JSON
 expect_error "solve: roads GeoJSON of footways and cycleways" \
   "roads $work/paths.geojson has no drivable road: its 2 segments are all of classes no car drives \(highway=cycleway, footway\)" \
   "${solve[@]}" --roads "$work/paths.geojson"
+
+# 3. Zones of another city: both files and both boxes, in degrees.
+sed 's/"london-ccz"/"berlin-lez"/' "$tariff" > "$work/berlin-tariff.json"
+expect_error "solve: zones of another city (Berlin LEZ on London roads)" \
+  "zones file $lez meets no road of $osm: the zones the tariff .* prices \(berlin-lez\) lie in lon 13\.[0-9]+\.\.13\.[0-9]+, lat 52\.[0-9.]+, the roads in lon -0\.[0-9.]+\.\.-0\.[0-9]+, lat 51\.[0-9.]+ \(degrees\); nothing could be charged" \
+  "${solve[@]}" --roads "$osm" --zones "$lez" --tariffs "$work/berlin-tariff.json" --charges "$work/c.csv"
+expect_error "serve: zones of another city" "zones file $lez meets no road of $osm: .*nothing could be charged" \
+  "${serve[@]}" --roads "$osm" --zones "$lez" --tariffs "$work/berlin-tariff.json"
+# A zone within the roads' box that no road enters (a block 160 m from the nearest road).
+printf '{"type": "Feature", "properties": {"id": "london-ccz"}, "geometry": {"type": "Polygon", "coordinates": [[[-0.1084, 51.4942], [-0.1074, 51.4942], [-0.1074, 51.4952], [-0.1084, 51.4952], [-0.1084, 51.4942]]]}}\n' \
+  > "$work/block.geojson"
+expect_error "solve: a zone in the roads' box that no road enters" \
+  "zones file $work/block.geojson meets no road of $osm: .*\(london-ccz\) lie in lon -0\.1084\.\.-0\.1074, lat 51\.4942\.\.51\.4952, .*\(degrees\), the boxes overlap but no road segment runs inside a zone; nothing could be charged" \
+  "${solve[@]}" --roads "$osm" --zones "$work/block.geojson" --tariffs "$tariff" --charges "$work/c.csv"
+# Only one of two priced zones misses the roads: a warning naming it, and solve charges on.
+python3 - "$ccz" "$lez" "$work/two.geojson" "$tariff" "$work/two-tariff.json" << 'PY'
+import json, sys
+ccz = json.load(open(sys.argv[1]))
+for f in ccz["features"]:
+    f["properties"]["id"] = "london-ccz"
+lez = json.load(open(sys.argv[2]))
+ring = [[p["longitude"], p["latitude"]] for p in lez[0]]
+if ring[0] != ring[-1]:
+    ring.append(ring[0])
+ccz["features"].append({"type": "Feature", "properties": {"id": "berlin-lez"},
+                        "geometry": {"type": "Polygon", "coordinates": [ring]}})
+json.dump(ccz, open(sys.argv[3], "w"))
+t = json.load(open(sys.argv[4]))
+t["zones"]["berlin-lez"] = t["zones"]["london-ccz"]
+json.dump(t, open(sys.argv[5], "w"), indent=1)
+PY
+rc=0
+"${solve[@]}" --roads "$osm" --zones "$work/two.geojson" --tariffs "$work/two-tariff.json" --charges "$work/two.csv" \
+  2> "$work/err" || rc=$?
+warning="zones file $work/two.geojson: zone 'berlin-lez' \(lon 13\.[0-9]+\.\.13\.[0-9]+, lat 52\.[0-9.]+\) meets no road of $osm \(lon -0\.[0-9]+\.\.-0\.[0-9]+, lat 51\.[0-9.]+\): it is never charged"
+if [ "$rc" -eq 0 ] && grep -Eq "warning: $warning" "$work/err" && ! grep -q "london-ccz' .*meets no road" "$work/err" &&
+  [ "$(head -1 "$work/two.csv")" = "vehicle,zone,trip,start,end,distance_m,amount_minor,currency,evidence" ]; then
+  ok "solve: one zone of two misses the roads: a warning, exit 0: $(grep -m1 'never charged' "$work/err")"
+else
+  bad "solve with one zone missing the roads: exit $rc, $(head -c 600 "$work/err")"
+fi
+rc=0
+timeout 60 "${serve[@]}" --roads "$osm" --zones "$work/two.geojson" --tariffs "$work/two-tariff.json" \
+  > "$work/serve.log" 2>&1 || rc=$?
+if [ "$rc" -eq 0 ] && grep -Eq "warn.*$warning" "$work/serve.log"; then
+  ok "serve: one zone of two misses the roads: a warning, the server runs"
+else
+  bad "serve with one zone missing the roads: exit $rc, $(head -c 600 "$work/serve.log")"
+fi
 
 echo "bad_input_charging: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

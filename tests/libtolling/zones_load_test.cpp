@@ -1,5 +1,6 @@
 // Tests of reading zones files: the three real data sets (polygon and hole counts, ids, areas in a
-// local frame), GeoJSON holes and nesting, exempt roads, and malformed files with located errors.
+// local frame), GeoJSON holes and nesting, exempt roads, malformed files with located errors, and
+// which zones a road map enters (zone_coverage).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +9,9 @@
 #include <string>
 
 #include "tolling/map/local_frame.hpp"
+#include "tolling/map/osm_import.hpp"
 #include "tolling/zones/exempt_roads.hpp"
+#include "tolling/zones/zone_coverage.hpp"
 #include "tolling/zones/zone_set.hpp"
 
 namespace {
@@ -219,6 +222,92 @@ TEST(ZonesLoad, ConstructorRejectsNanAndDuplicateIds) {
   z.polygons[0].outer = {{0, 0}, {1, 0}, {1, 1}, {0, 0}};
   EXPECT_THROW((void)ZoneSet({z, z}), ZoneError);
   EXPECT_NO_THROW((void)ZoneSet({z}));
+}
+
+// A square zone of half-width `half_m` around east/north `centre` of `frame`, as lon/lat degrees.
+Zone square_zone(const std::string& id, const urbantoll::map::LocalFrame& frame, Eigen::Vector2d centre,
+                 double half_m) {
+  Zone z;
+  z.id = id;
+  Zone::Ring ring;
+  for (const Eigen::Vector2d& d : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(1, 1),
+                                   Eigen::Vector2d(-1, 1), Eigen::Vector2d(-1, -1)}) {
+    const auto g = frame.to_geodetic(centre + half_m * d);
+    ring.emplace_back(g.lon_rad / kDeg, g.lat_rad / kDeg);
+  }
+  z.polygons.push_back({ring, {}});
+  return z;
+}
+
+// Which zones a road map enters: a zone crossed by a segment, one a segment runs inside, one inside
+// the network's loop but entered by no segment, one a metre from a node, one in another city, one on
+// the far side of the Earth (its box misses the roads', so it is not projected).
+TEST(ZonesRoadCoverage, ZonesTheRoadsEnter) {
+  urbantoll::map::CityMap map;
+  map.origin = {51.5 * kDeg, -0.1 * kDeg, 0.0};
+  const urbantoll::map::LocalFrame frame(map.origin);
+  // A 400 m square loop of four segments from (0, 0).
+  map.nodes = {{0, {0.0, 0.0}}, {0, {400.0, 0.0}}, {0, {400.0, 400.0}}, {0, {0.0, 400.0}}};
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    urbantoll::map::RoadSegment s;
+    s.id = "1:" + std::to_string(k);
+    s.from_node = k;
+    s.to_node = (k + 1) % 4;
+    map.segments.push_back(s);
+  }
+  const ZoneSet set(
+      {square_zone("crossed", frame, {0.0, 200.0}, 50.0),
+       square_zone("along", frame, {440.0, 200.0}, 50.0),  // holds 100 m of x = 400
+       square_zone("inside-loop", frame, {200.0, 200.0}, 100.0),
+       square_zone("near", frame, {-51.0, -51.0}, 50.0),  // 1.4 m from node 0
+       square_zone("berlin", urbantoll::map::LocalFrame({52.5 * kDeg, 13.4 * kDeg, 0.0}), {0.0, 0.0}, 2000.0),
+       square_zone("antipode", urbantoll::map::LocalFrame({-51.5 * kDeg, 179.9 * kDeg, 0.0}), {0.0, 0.0},
+                   2000.0)});
+  const auto planar = set.in_frame(frame);
+  const urbantoll::zones::RoadCoverage c = urbantoll::zones::road_coverage(set, *planar, map);
+  EXPECT_EQ(c.reached, (std::vector<bool>{true, true, false, false, false, false}));
+  EXPECT_EQ(c.reached_count(), 2u);
+  // The roads' box: the loop's corners, 400 m = 0.0036 deg of latitude, 0.0058 deg of longitude
+  // (the plane's east point lies 1.3 cm below the origin's latitude: 1.1e-7 deg).
+  EXPECT_NEAR(c.roads_box.west_deg, -0.1, 1e-9);
+  EXPECT_NEAR(c.roads_box.south_deg, 51.5, 1e-6);
+  EXPECT_NEAR(c.roads_box.east_deg, -0.1 + 400.0 / (6378137.0 * std::cos(51.5 * kDeg)) / kDeg, 2e-5);
+  EXPECT_NEAR(c.roads_box.north_deg, 51.5 + 0.0036, 1e-4);
+  EXPECT_LT(c.zones_box.south_deg, -51.0);  // the antipode's zone
+  EXPECT_GT(c.zones_box.north_deg, 52.5);   // Berlin's
+  EXPECT_EQ(c.roads_box.to_string(), "lon -0.1000..-0.0942, lat 51.5000..51.5036");
+
+  // Without segments nothing is reached and the roads' box is empty.
+  map.segments.clear();
+  const urbantoll::zones::RoadCoverage none = urbantoll::zones::road_coverage(set, *planar, map);
+  EXPECT_EQ(none.reached_count(), 0u);
+  EXPECT_TRUE(none.roads_box.empty());
+  EXPECT_EQ(none.roads_box.to_string(), "empty");
+  EXPECT_FALSE(none.roads_box.intersects(none.zones_box));
+}
+
+// The real data: the London CCZ meets the St George's extract; Berlin's LEZ does not (its box lies
+// 1000 km away from the roads').
+TEST(ZonesRoadCoverage, LondonRoadsMeetTheCczNotBerlinsZone) {
+  urbantoll::map::OsmImportOptions o;
+  o.import_buildings = false;
+  const auto map = urbantoll::map::load_osm(
+      std::string(URBANTOLL_TEST_DATA) + "/osm-london-st-georges/st_georges_cycletrack.osm", o);
+  const urbantoll::map::LocalFrame frame(map.origin);
+  const ZoneSet ccz = ZoneSet::load(kZones + "london-ccz/london-ccz.json");
+  const ZoneSet lez = ZoneSet::load(kZones + "berlin-lez/berlin-lez.json");
+  const auto london = urbantoll::zones::road_coverage(ccz, *ccz.in_frame(frame), map);
+  EXPECT_EQ(london.reached, std::vector<bool>{true});
+  EXPECT_TRUE(london.zones_box.intersects(london.roads_box));
+  const auto berlin = urbantoll::zones::road_coverage(lez, *lez.in_frame(frame), map);
+  EXPECT_EQ(berlin.reached, std::vector<bool>{false});
+  EXPECT_FALSE(berlin.zones_box.intersects(berlin.roads_box));
+  EXPECT_GT(berlin.zones_box.west_deg, 13.0);
+  EXPECT_LT(berlin.zones_box.east_deg, 13.6);
+  EXPECT_GT(berlin.roads_box.west_deg, -0.2);
+  EXPECT_LT(berlin.roads_box.east_deg, 0.0);
+  EXPECT_GT(berlin.roads_box.south_deg, 51.4);
+  EXPECT_LT(berlin.roads_box.north_deg, 51.6);
 }
 
 }  // namespace
