@@ -30,6 +30,7 @@ std::string RouteDecoderOptions::validate() const {
   if (!positive(max_speed_mps) || !non_negative(route_slack_m))
     return "route decoder: max_speed_mps must be > 0 and route_slack_m >= 0";
   if (!non_negative(backward_tolerance_m)) return "route decoder: backward_tolerance_m must be >= 0";
+  if (!positive(max_mismatch_m)) return "route decoder: max_mismatch_m must be finite and > 0";
   if (!non_negative(u_turn_cost)) return "route decoder: u_turn_cost must be >= 0";
   if (!positive(max_gap_s)) return "route decoder: max_gap_s must be finite and > 0";
   if (max_window < 2 || max_window > 100000) return "route decoder: max_window must be in [2, 100000]";
@@ -145,7 +146,9 @@ double RouteDecoder::transition(const Layer& prev, const Node& from, const Layer
   const double route_m =
       directed_route_m(network_, from.state, to.state, reach_m, options_.backward_tolerance_m, &u_turn);
   if (!std::isfinite(route_m)) return kImpossible;
-  return -std::fabs(route_m - travelled_m) / options_.beta_m - (u_turn ? options_.u_turn_cost : 0.0);
+  const double mismatch_m = std::fabs(route_m - travelled_m);
+  if (mismatch_m > std::max(options_.max_mismatch_m, 0.5 * travelled_m)) return kImpossible;
+  return -mismatch_m / options_.beta_m - (u_turn ? options_.u_turn_cost : 0.0);
 }
 
 bool RouteDecoder::link(Layer& cur) {

@@ -36,6 +36,11 @@ struct RouteDecoderOptions {
   /// A route longer than max_speed_mps x dt + route_slack_m is impossible.
   double max_speed_mps = 50.0;
   double route_slack_m = 30.0;
+  /// A route that differs from the distance travelled by more than this, or by half that
+  /// distance, is no route the vehicle drove (across a gap in a canyon: 390 m routed in 12 s
+  /// where the filter said 100 m); the chain breaks there and nothing is charged across it.
+  /// 100 m: a block's detour, far above the along-track error of two fixes.
+  double max_mismatch_m = 100.0;
   /// Backwards along one direction this far is along-track noise (a stopped vehicle's fixes
   /// wander by metres): the route is 0, not a loop round the block.
   double backward_tolerance_m = 8.0;
