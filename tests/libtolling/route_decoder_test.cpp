@@ -232,6 +232,21 @@ TEST(RouteDecoder, AVehicleThatParksAndLeavesIsChargedWhatItDrove) {
   EXPECT_NEAR(d.length(), 440.0, 10.0);
 }
 
+TEST(RouteDecoder, ALoopNoFilterSpeedExplainsIsAGapNotABridge) {
+  // A one-way ring of 4 x 50 m. A vehicle creeps at (30, 0) (filter speed 1 m/s); after 20 s
+  // without fixes its next fixes lie 20 m behind, at (10, 0): the only forward route is 180 m
+  // round the ring, where the filter says 20 m were driven. Not a route it drove: the chain breaks
+  // (nothing charged across), instead of 180 m bridged.
+  const RoadNetwork net(urbantoll::test::one_way_ring(50.0));
+  std::vector<ChargeFix> fixes;
+  for (int i = 0; i < 5; ++i) fixes.push_back(fix_at(net, {30.0, 0.0}, kT0 + i * kSecond_ns, {1.0, 0.0}));
+  for (int i = 25; i < 30; ++i) fixes.push_back(fix_at(net, {10.0, 0.0}, kT0 + i * kSecond_ns, {1.0, 0.0}));
+  const Decoded d = decode(net, fixes);
+  EXPECT_LT(d.length(), 5.0);
+  ASSERT_EQ(d.gaps.size(), 1u);
+  EXPECT_EQ(d.gaps[0].reason, "no_route");
+}
+
 TEST(RouteDecoder, DirectedRouteDistances) {
   const RoadNetwork net(urbantoll::test::straight_road(3, 100.0));
   const auto key = [&](const char* id) { return *net.key_of(id); };

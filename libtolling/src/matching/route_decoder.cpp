@@ -31,6 +31,7 @@ std::string RouteDecoderOptions::validate() const {
     return "route decoder: max_speed_mps must be > 0 and route_slack_m >= 0";
   if (!non_negative(backward_tolerance_m)) return "route decoder: backward_tolerance_m must be >= 0";
   if (!positive(max_mismatch_m)) return "route decoder: max_mismatch_m must be finite and > 0";
+  if (!positive(break_cost)) return "route decoder: break_cost must be finite and > 0";
   if (!non_negative(u_turn_cost)) return "route decoder: u_turn_cost must be >= 0";
   if (!positive(max_gap_s)) return "route decoder: max_gap_s must be finite and > 0";
   if (max_window < 2 || max_window > 100000) return "route decoder: max_window must be in [2, 100000]";
@@ -154,6 +155,8 @@ double RouteDecoder::transition(const Layer& prev, const Node& from, const Layer
 bool RouteDecoder::link(Layer& cur) {
   const Layer& prev = window_.back();
   bool any = false;
+  const int prev_best_node = best_of(prev);
+  const double prev_best = prev_best_node >= 0 ? prev.nodes[static_cast<std::size_t>(prev_best_node)].score : kImpossible;
   for (std::size_t j = 0; j < cur.nodes.size(); ++j) {
     Node& to = cur.nodes[j];
     to.score = kImpossible;
@@ -169,6 +172,12 @@ bool RouteDecoder::link(Layer& cur) {
         to.back = static_cast<std::int8_t>(i);
       }
     }
+    // The chain may break before this state instead (a route no state explains): the best
+    // previous score less break_cost.
+    if (prev_best != kImpossible && prev_best - options_.break_cost > to.score) {
+      to.score = prev_best - options_.break_cost;
+      to.back = kRestart;
+    }
     if (to.score != kImpossible) {
       to.score += to.emission;
       any = true;
@@ -179,6 +188,11 @@ bool RouteDecoder::link(Layer& cur) {
   for (Node& n : cur.nodes)
     if (n.score != kImpossible) n.score -= top;
   return true;
+}
+
+int RouteDecoder::predecessor(std::size_t l, int k) const {
+  const int b = window_[l].nodes[static_cast<std::size_t>(k)].back;
+  return b == kRestart ? best_of(window_[l - 1]) : b;
 }
 
 int RouteDecoder::best_of(const Layer& layer) {
@@ -264,7 +278,7 @@ void RouteDecoder::settle_converged(std::vector<SettledFix>& out) {
   while (live.size() > 1 && l > first) {
     older.clear();
     for (const int k : live) {
-      const int b = window_[l].nodes[static_cast<std::size_t>(k)].back;
+      const int b = predecessor(l, k);
       if (b >= 0 && std::find(older.begin(), older.end(), b) == older.end()) older.push_back(b);
     }
     live = older;
@@ -277,7 +291,7 @@ void RouteDecoder::settle_converged(std::vector<SettledFix>& out) {
     int k = live[0];
     const std::size_t lag = static_cast<std::size_t>(options_.margin_lag);
     while (count > first && count + lag > window_.size()) {
-      k = window_[count - 1].nodes[static_cast<std::size_t>(k)].back;
+      k = predecessor(count - 1, k);
       --count;
     }
     if (count > first) settle(count, k, out);
@@ -302,13 +316,19 @@ void RouteDecoder::settle_converged(std::vector<SettledFix>& out) {
         Node& to = cur.nodes[j];
         to.score = kImpossible;
         to.back = -1;
+        double prev_best = kImpossible;
         for (std::size_t i = 0; i < prev.nodes.size(); ++i) {
+          prev_best = std::max(prev_best, prev.nodes[i].score);
           const float t = cur.trans[j * kMaxStates + i];
           if (prev.nodes[i].score == kImpossible || t == kImpossibleF) continue;
           if (prev.nodes[i].score + t > to.score) {
             to.score = prev.nodes[i].score + t;
             to.back = static_cast<std::int8_t>(i);
           }
+        }
+        if (prev_best != kImpossible && prev_best - options_.break_cost > to.score) {
+          to.score = prev_best - options_.break_cost;
+          to.back = kRestart;
         }
         if (to.score != kImpossible) to.score += to.emission;
       }
@@ -330,7 +350,9 @@ void RouteDecoder::settle(std::size_t count, int last, std::vector<SettledFix>& 
       for (std::size_t j = 0; j < next.nodes.size(); ++j) {
         const float t = next.trans[j * kMaxStates + i];
         const double bj = beta_[(l + 1) * kMaxStates + j];
-        if (t == kImpossibleF || bj == kImpossible) continue;
+        if (bj == kImpossible) continue;
+        b = std::max(b, next.nodes[j].emission + bj - options_.break_cost);  // a break after it
+        if (t == kImpossibleF) continue;
         b = std::max(b, static_cast<double>(t) + next.nodes[j].emission + bj);
       }
       beta_[l * kMaxStates + i] = b;
@@ -343,12 +365,12 @@ void RouteDecoder::settle(std::size_t count, int last, std::vector<SettledFix>& 
   int k = best_of(window_[n - 1]);
   for (std::size_t l = n; l-- > count;) {
     path[l] = k;
-    k = window_[l].nodes[static_cast<std::size_t>(k)].back;
+    k = l > 0 ? predecessor(l, k) : -1;
   }
   k = last;
   for (std::size_t l = count; l-- > first;) {
     path[l] = k;
-    k = window_[l].nodes[static_cast<std::size_t>(k)].back;
+    k = l > 0 ? predecessor(l, k) : -1;
   }
   if (first > 0) path[0] = k >= 0 ? k : best_of(window_[0]);  // the root's decided state
   for (std::size_t l = first; l < count; ++l) {
@@ -385,8 +407,8 @@ void RouteDecoder::settle(std::size_t count, int last, std::vector<SettledFix>& 
     s.margin = rival == kImpossible ? std::numeric_limits<double>::infinity() : mine - rival;
     s.has_rival = rival_node >= 0;
     if (s.has_rival) s.rival = layer.nodes[static_cast<std::size_t>(rival_node)].state;
-    s.chain_start = layer.chain_start;
-    s.break_reason = layer.reason;
+    s.chain_start = layer.chain_start || d.back == kRestart;
+    s.break_reason = d.back == kRestart ? "no_route" : layer.reason;
     out.push_back(s);
     ++summary_.settled;
     any_settled_ = true;

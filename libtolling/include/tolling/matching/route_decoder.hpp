@@ -41,6 +41,10 @@ struct RouteDecoderOptions {
   /// where the filter said 100 m); the chain breaks there and nothing is charged across it.
   /// 100 m: a block's detour, far above the along-track error of two fixes.
   double max_mismatch_m = 100.0;
+  /// Log-likelihood cost of breaking the chain before a fix (nothing charged across the break):
+  /// taken where every route to it costs more, as when the only connected path runs through
+  /// states 30 m from their fixes. 25: the cost of a 100 m mismatch (max_mismatch_m / beta_m).
+  double break_cost = 25.0;
   /// Backwards along one direction this far is along-track noise (a stopped vehicle's fixes
   /// wander by metres): the route is 0, not a loop round the block.
   double backward_tolerance_m = 8.0;
@@ -141,7 +145,7 @@ class RouteDecoder {
     RouteState state;
     float emission = 0.0f;
     double score = 0.0;  // Viterbi forward log-likelihood
-    std::int8_t back = -1;
+    std::int8_t back = -1;  // predecessor in the previous layer; -1 none (chain start), kRestart
   };
   struct Layer {
     std::int64_t time_ns = 0;
@@ -162,6 +166,9 @@ class RouteDecoder {
   /// Settles window_[0 .. count) along the path ending in node `last` of window_[count - 1].
   void settle(std::size_t count, int last, std::vector<SettledFix>& out);
   static int best_of(const Layer& layer);
+  /// The node of layer l - 1 that node k of layer l follows (a break follows the best one).
+  int predecessor(std::size_t l, int k) const;
+  static constexpr std::int8_t kRestart = -2;  // Node::back: the chain broke before this node
   bool same_place(const RouteState& a, const RouteState& b, double near_m) const;
   bool on_route(const RouteState& a, const RouteState& r, const RouteState& b, double ab_m,
                 double reach_m) const;
