@@ -156,7 +156,8 @@ bool RouteDecoder::link(Layer& cur) {
   const Layer& prev = window_.back();
   bool any = false;
   const int prev_best_node = best_of(prev);
-  const double prev_best = prev_best_node >= 0 ? prev.nodes[static_cast<std::size_t>(prev_best_node)].score : kImpossible;
+  const double prev_best =
+      prev_best_node >= 0 ? prev.nodes[static_cast<std::size_t>(prev_best_node)].score : kImpossible;
   for (std::size_t j = 0; j < cur.nodes.size(); ++j) {
     Node& to = cur.nodes[j];
     to.score = kImpossible;

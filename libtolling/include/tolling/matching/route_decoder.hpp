@@ -144,7 +144,7 @@ class RouteDecoder {
   struct Node {
     RouteState state;
     float emission = 0.0f;
-    double score = 0.0;  // Viterbi forward log-likelihood
+    double score = 0.0;     // Viterbi forward log-likelihood
     std::int8_t back = -1;  // predecessor in the previous layer; -1 none (chain start), kRestart
   };
   struct Layer {
