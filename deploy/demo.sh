@@ -95,8 +95,9 @@ echo
 # --- The charging city: a simulated fleet crossing the London Congestion Charge Zone -----------
 # Roads and buildings of St George's Circus (OSM), Urban Trench sections derived from them, the
 # CCZ (TfL) and an example per-km tariff; the fleet published over DDS to `serve`, which positions
-# (track + trench; the roads feed the route decoder whose route is charged), charges and stores; the audit prints the charges, verifies the chains
-# and writes one trip's HTML report; the charged metres are compared with the simulator's truth.
+# (track + trench; the roads feed the route decoder whose route is charged), charges and stores;
+# the audit prints the charges, verifies the chains and writes one trip's HTML report; the
+# charged metres are compared with the simulator's truth.
 london=$here/tests/data/osm-london-st-georges/st_georges_cycletrack.osm
 gps_nav=$here/tests/data/rtklib-static-2005/brdc1820.10n
 zones=$here/tests/data/zones/london-ccz/london-ccz.json
