@@ -213,6 +213,11 @@ class SolveCharges {
         static_cast<unsigned long long>(c.fixes_unmatched),
         static_cast<unsigned long long>(c.rejected_duplicate),
         static_cast<unsigned long long>(c.rejected_out_of_order), path_.c_str());
+    if (charger_.context().options.path_method == charging::PathMethod::Decoded) {
+      const auto r = charger_.route_summary();
+      std::fprintf(stderr, "solve: route decoder: %s (the bill waits at most %llu epochs)\n",
+                   r.to_string().c_str(), static_cast<unsigned long long>(r.max_held));
+    }
   }
 
  private:

@@ -1,6 +1,7 @@
 // Many vehicles' charging: dispatch by vehicle id, counters from what each call produced.
 #include "tolling/charging/charger.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace urbantoll::charging {
@@ -80,6 +81,20 @@ void Charger::close_all(ChargeOutput& out) {
   const std::size_t r = out.records.size(), t = out.trips.size();
   for (auto& [id, v] : vehicles_) v->close(out);
   count(out, r, t);
+}
+
+matching::RouteDecoderSummary Charger::route_summary() const {
+  matching::RouteDecoderSummary sum;
+  for (const auto& [id, v] : vehicles_) {
+    const matching::RouteDecoderSummary& r = v->route_summary();
+    sum.fixes += r.fixes;
+    sum.no_candidate += r.no_candidate;
+    sum.settled += r.settled;
+    sum.chains += r.chains;
+    sum.forced += r.forced;
+    sum.max_held = std::max(sum.max_held, r.max_held);
+  }
+  return sum;
 }
 
 }  // namespace urbantoll::charging

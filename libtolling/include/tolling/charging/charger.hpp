@@ -44,6 +44,8 @@ class Charger {
 
   const ChargerCounters& counters() const { return counters_; }
   const ChargingContext& context() const { return *ctx_; }
+  /// The route decoders' counts summed over the vehicles (max_held: the largest).
+  matching::RouteDecoderSummary route_summary() const;
   std::size_t vehicles() const { return vehicles_.size(); }
 
  private:

@@ -65,6 +65,9 @@ class VehicleCharger {
   void set_vehicle_class(std::string vehicle_class);
   /// GPS ns of the last accepted fix (nullopt before the first).
   std::optional<std::int64_t> last_time_ns() const { return last_ns_; }
+  /// The route decoder's counts over all trips (decoded path): its most held epochs is the bill's
+  /// latency in epochs.
+  const matching::RouteDecoderSummary& route_summary() const { return decoded_.summary(); }
 
  private:
   struct Trip;
