@@ -238,6 +238,21 @@ TEST(ChargingPricing, DegradedPolicies) {
   }
 }
 
+TEST(ChargingPricing, AStretchBilledNothingIsNoChargeLine) {
+  // Degraded by the fixes' HPL of 250 m (the fix-step path): lower_bound deducts 250 m at both
+  // ends of the 400.4 m inside, nothing is left to bill: no 0 m row, the stretch in the summary.
+  ChargingOptions o;
+  o.path_method = urbantoll::charging::PathMethod::FixSteps;
+  const Scene s = setup(tariff_json(kAllDay), o);
+  VehicleCharger v(s.ctx, "car-1");
+  const ChargeOutput out = run_trip(v, drive(*s.net, gps_ns(11, 0, 0.0), 13.0, 250.0));
+  EXPECT_TRUE(out.records.empty());
+  ASSERT_EQ(out.trips.size(), 1u);
+  EXPECT_EQ(out.trips[0].unbilled_stretches, 1);
+  EXPECT_NEAR(out.trips[0].unbilled_measured_m, kZoneTo_m - kZoneFrom_m, 1e-6);
+  EXPECT_EQ(out.trips[0].records, 0);
+}
+
 TEST(ChargingPricing, ExemptSegmentChargesNothing) {
   const Scene s = setup(tariff_json(kAllDay, R"(["line:4"])"));
   VehicleCharger v(s.ctx, "car-1");
