@@ -70,6 +70,7 @@ std::string ChargingOptions::validate() const {
   if (!std::isfinite(certain_margin)) return "certain_margin must be finite";
   if (!non_negative(certain_length_m) || !non_negative(certain_length_fraction))
     return "certain_length_m and certain_length_fraction must be >= 0";
+  if (!non_negative(doppler_speed_sigma_mps)) return "doppler_speed_sigma_mps must be >= 0";
   return {};
 }
 

@@ -210,10 +210,16 @@ void DecodedPath::on_settled(const matching::SettledFix& s, std::vector<PathStep
   const bool certain = (start_certain && end_certain) || sure_length;
   Evidence evidence = certain ? Evidence::Good : Evidence::Degraded;
   if (bridged) evidence = Evidence::Bridged;
-  const double uncertainty_m =
-      !certain && !alternatives.empty()
-          ? length_m - shortest_m
-          : std::max(position_uncertainty_m(last_, options_), position_uncertainty_m(fix, options_));
+  // What the vehicle drove at least on this step: the shortest rival route, or what the tracking
+  // filter's Doppler speed proves (its mean less doppler_speed_sigma_mps x 3, times dt), the larger
+  // of those known; neither known: the fixes' own position uncertainty.
+  double proven_m = alternatives.empty() ? -1.0 : shortest_m;
+  if (std::isfinite(last_.speed_mps) && std::isfinite(fix.speed_mps))
+    proven_m = std::max(
+        proven_m, (0.5 * (last_.speed_mps + fix.speed_mps) - 3.0 * options_.doppler_speed_sigma_mps) * dt_s);
+  const double uncertainty_m = certain || proven_m < 0.0 ? std::max(position_uncertainty_m(last_, options_),
+                                                                    position_uncertainty_m(fix, options_))
+                                                         : std::max(0.0, length_m - proven_m);
   ++steps_;
   double along = 0.0;
   for (const map::PathPiece& q : *pieces) {

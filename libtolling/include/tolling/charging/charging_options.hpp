@@ -122,6 +122,10 @@ struct ChargingOptions {
   /// geometry) or 5 % of the step.
   double certain_length_m = 2.0;
   double certain_length_fraction = 0.05;
+  /// One sigma of the tracking filter's horizontal speed [m/s] (Doppler): 0.1 m/s, as
+  /// stopped_speed_mps says. A degraded decoded step's lower bound is at least its mean speed less
+  /// three sigmas, times its duration.
+  double doppler_speed_sigma_mps = 0.1;
 
   /// Empty when valid, else what is wrong (the first problem found).
   std::string validate() const;
