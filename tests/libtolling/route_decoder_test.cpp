@@ -131,6 +131,15 @@ TEST(RouteDecoder, NoisyFixesOnAStraightRoadGiveTheDrivenLength) {
   EXPECT_LE(d.most_held, 6u) << "settles within a few epochs on an unambiguous road";
 }
 
+TEST(RouteDecoder, WithoutMarginLagAFixMaySettleAsItArrives) {
+  const RoadNetwork net(urbantoll::test::straight_road(10, 100.0));
+  ChargingOptions o;
+  o.route.margin_lag = 0;
+  const Decoded d = decode(net, drive(net, {{20, 0}, {920, 0}}, 12.0, 3.0), o);
+  EXPECT_TRUE(d.gaps.empty());
+  EXPECT_NEAR(d.length(), 900.0, 8.0);
+}
+
 TEST(RouteDecoder, AUTurnIsDrivenBothWays) {
   const RoadNetwork net(urbantoll::test::straight_road(4, 100.0));
   auto fixes = drive(net, {{20, 0}, {260, 0}}, 10.0, 1.0);

@@ -95,7 +95,7 @@ bool DecodedPath::add(const ChargeFix& fix, std::vector<PathStep>& out) {
   settled_.clear();
   const bool used = decoder_.add(r, settled_);
   if (used) {
-    pending_.push_back({fix, skipped_});
+    pending_.push_back({next_tag_, fix, skipped_});
     ++next_tag_;
     skipped_ = 0;
   } else {
@@ -138,7 +138,9 @@ PathGap DecodedPath::gap(const ChargeFix& fix, const matching::RouteState& to, c
 }
 
 void DecodedPath::on_settled(const matching::SettledFix& s, std::vector<PathStep>& out) {
-  if (pending_.empty()) return;  // cannot happen: every fix the decoder holds is pending
+  // Every fix the decoder holds is pending, and it settles them in order.
+  while (!pending_.empty() && pending_.front().tag < s.tag) pending_.pop_front();
+  if (pending_.empty() || pending_.front().tag != s.tag) return;
   const Pending p = pending_.front();
   pending_.pop_front();
   const ChargeFix& fix = p.fix;

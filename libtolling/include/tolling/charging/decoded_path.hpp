@@ -43,6 +43,7 @@ class DecodedPath {
 
  private:
   struct Pending {
+    std::uint64_t tag = 0;  // the decoder's tag of the fix
     ChargeFix fix;
     int skipped = 0;  // fixes without a road position just before it
   };
