@@ -260,6 +260,8 @@ int run_sim(const SimArgs& a) {
     writer.write(epochs);
     vehicle_epochs += epochs.size();
   }
+  for (std::size_t v = 0; v < simulator.vehicle_ids().size(); ++v)
+    writer.write_route(v, simulator.driven(v), simulator.options().start);
   writer.finish();
   const double sim_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_sim).count();
 

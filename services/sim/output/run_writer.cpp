@@ -12,6 +12,8 @@ namespace urbantoll::sim {
 
 const char* const kTruthCsvHeader = "vehicle,week,tow,x,y,z,lat,lon,h,segment,lateral\n";
 const char* const kLabelsCsvHeader = "vehicle,week,tow,sys,prn,class,reflections,extra_m\n";
+const char* const kRouteCsvHeader =
+    "vehicle,segment,from_along_m,to_along_m,start_week,start_tow,end_week,end_tow\n";
 
 void append_truth_row(std::string& out, const std::string& vehicle, const VehicleTruth& t,
                       const map::CityMap& map) {
@@ -22,6 +24,18 @@ void append_truth_row(std::string& out, const std::string& vehicle, const Vehicl
                 t.position_m.z(), t.geodetic.lat_rad * gnss::kRadToDeg, t.geodetic.lon_rad * gnss::kRadToDeg,
                 t.geodetic.height_m, seg.c_str(), t.lateral_m);
   out += buf;
+}
+
+void append_route_rows(std::string& out, const std::string& vehicle, const std::vector<DrivenPiece>& pieces,
+                       const map::CityMap& map, const gnss::GpsTime& start) {
+  char buf[320];
+  for (const DrivenPiece& p : pieces) {
+    const std::string& seg = p.segment < map.segments.size() ? map.segments[p.segment].id : std::string();
+    const gnss::GpsTime t0 = start + p.start_s, t1 = start + p.end_s;
+    std::snprintf(buf, sizeof buf, "%s,%s,%.3f,%.3f,%d,%.7f,%d,%.7f\n", vehicle.c_str(), seg.c_str(),
+                  p.from_m, p.to_m, t0.week(), t0.tow_s(), t1.week(), t1.tow_s());
+    out += buf;
+  }
 }
 
 void append_label_rows(std::string& out, const std::string& vehicle, const VehicleEpoch& e) {
@@ -57,8 +71,10 @@ RunWriter::RunWriter(RunWriterOptions options, const map::CityMap& map,
     rinex_.emplace_back(std::move(h));
     obs_files_.push_back(File{options_.dir / (id + ".obs"), {}, false});
     vehicle_truth_.push_back(File{options_.dir / (id + ".truth.csv"), kTruthCsvHeader, false});
+    vehicle_route_.push_back(File{options_.dir / (id + ".route.csv"), kRouteCsvHeader, false});
   }
   truth_ = File{options_.dir / "truth.csv", kTruthCsvHeader, false};
+  route_ = File{options_.dir / "route.csv", kRouteCsvHeader, false};
   labels_ = File{options_.dir / "labels.csv", kLabelsCsvHeader, false};
 }
 
@@ -97,6 +113,17 @@ void RunWriter::write(const std::vector<VehicleEpoch>& epochs) {
   append(labels_, false);
 }
 
+void RunWriter::write_route(std::size_t vehicle, const std::vector<DrivenPiece>& pieces,
+                            const gnss::GpsTime& start) {
+  if (finished_) throw std::logic_error("RunWriter: write_route after finish");
+  if (vehicle >= ids_.size()) throw std::invalid_argument("RunWriter: unknown vehicle index");
+  routes_ = true;
+  append_route_rows(route_.buffer, ids_[vehicle], pieces, *map_, start);
+  append_route_rows(vehicle_route_[vehicle].buffer, ids_[vehicle], pieces, *map_, start);
+  append(route_, false);
+  append(vehicle_route_[vehicle], false);
+}
+
 void RunWriter::finish() {
   if (finished_) return;
   for (std::size_t v = 0; v < ids_.size(); ++v) {
@@ -104,8 +131,10 @@ void RunWriter::finish() {
     obs_files_[v].buffer += rinex_[v].take();
     append(obs_files_[v], true);
     append(vehicle_truth_[v], true);
+    if (routes_) append(vehicle_route_[v], true);
   }
   append(truth_, true);
+  if (routes_) append(route_, true);
   append(labels_, true);
   map::write_roads_geojson(*map_, (options_.dir / "roads.geojson").string());
   map::write_buildings_geojson(*map_, (options_.dir / "buildings.geojson").string());

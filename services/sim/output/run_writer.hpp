@@ -1,6 +1,6 @@
 // Files of one simulator run: <vehicle>.obs (RINEX 3.03), truth.csv and <vehicle>.truth.csv,
-// labels.csv, roads/buildings GeoJSON (and a scene's true street sections), written from the
-// Simulator's epochs (nothing simulated here).
+// route.csv and <vehicle>.route.csv, labels.csv, roads/buildings GeoJSON (and a scene's true street
+// sections), written from the Simulator's epochs (nothing simulated here).
 #pragma once
 
 #include <cstdio>
@@ -41,8 +41,12 @@ class RunWriter {
 
   /// One epoch of every vehicle (as produced by Simulator::next).
   void write(const std::vector<VehicleEpoch>& epochs);
-  /// Writes what is buffered, the headers of empty observation files, the map GeoJSON and the
-  /// sections GeoJSON when options.sections holds a set.
+  /// The road vehicle v drove (Simulator::driven after the last epoch; piece times in seconds since
+  /// start), for route.csv and <vehicle>.route.csv. Once per vehicle, before finish; the route
+  /// files are written when it was called for at least one vehicle.
+  void write_route(std::size_t vehicle, const std::vector<DrivenPiece>& pieces, const gnss::GpsTime& start);
+  /// Writes what is buffered, the route files, the headers of empty observation files, the map GeoJSON and
+  /// the sections GeoJSON when options.sections holds a set.
   void finish();
 
   /// Counts for the summary line.
@@ -65,7 +69,9 @@ class RunWriter {
   std::vector<gnss::RinexObsWriter> rinex_;
   std::vector<File> obs_files_;
   std::vector<File> vehicle_truth_;
-  File truth_, labels_;
+  std::vector<File> vehicle_route_;
+  File truth_, labels_, route_;
+  bool routes_ = false;
   std::size_t observations_ = 0;
   std::size_t counts_[3] = {0, 0, 0};
   bool finished_ = false;
@@ -74,8 +80,12 @@ class RunWriter {
 /// CSV rows, shared by the writer and its tests. Header lines end with '\n'.
 extern const char* const kTruthCsvHeader;   // vehicle,week,tow,x,y,z,lat,lon,h,segment,lateral
 extern const char* const kLabelsCsvHeader;  // vehicle,week,tow,sys,prn,class,reflections,extra_m
+// vehicle,segment,from_along_m,to_along_m,start_week,start_tow,end_week,end_tow
+extern const char* const kRouteCsvHeader;
 void append_truth_row(std::string& out, const std::string& vehicle, const VehicleTruth& t,
                       const map::CityMap& map);
+void append_route_rows(std::string& out, const std::string& vehicle, const std::vector<DrivenPiece>& pieces,
+                       const map::CityMap& map, const gnss::GpsTime& start);
 void append_label_rows(std::string& out, const std::string& vehicle, const VehicleEpoch& e);
 
 }  // namespace urbantoll::sim

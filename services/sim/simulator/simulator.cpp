@@ -299,6 +299,9 @@ const std::vector<std::string>& Simulator::vehicle_ids() const { return impl_->i
 const SimulatorOptions& Simulator::options() const { return impl_->options; }
 const TruthIonosphere& Simulator::ionosphere() const { return impl_->iono; }
 const TruthTroposphere& Simulator::troposphere() const { return impl_->tropo; }
+const std::vector<DrivenPiece>& Simulator::driven(std::size_t vehicle) const {
+  return impl_->vehicles.at(vehicle).motion.driven();
+}
 
 bool Simulator::next(std::vector<VehicleEpoch>& out) {
   Impl& s = *impl_;

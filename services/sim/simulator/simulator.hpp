@@ -108,6 +108,11 @@ class Simulator {
   /// reused from call to call). False when the run is over.
   bool next(std::vector<VehicleEpoch>& out);
 
+  /// The road vehicle v has driven so far, at the traffic model's own resolution
+  /// (VehicleMotion::driven; times in seconds since options().start, the receiver time tags'
+  /// scale): after the last next(), the whole drive up to the last epoch.
+  const std::vector<DrivenPiece>& driven(std::size_t vehicle) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

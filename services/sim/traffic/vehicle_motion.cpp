@@ -31,6 +31,33 @@ VehicleMotion::VehicleMotion(const map::CityMap& m, std::vector<DirectedSegment>
   const std::uint32_t end = exit_node(m, route_[0]);
   stop_planned_ = end < m.segments_at_node.size() && m.segments_at_node[end].size() >= 3 &&
                   rng_.uniform() < options.stop_probability;
+  const double a = from_end(0, along_m_);
+  driven_.push_back(DrivenPiece{route_[0].segment, route_[0].forward, a, a, 0.0, 0.0});
+}
+
+double VehicleMotion::from_end(std::size_t k, double along) const {
+  const double len = map_->segments[route_[k].segment].length_m;
+  const double a = std::clamp(along, 0.0, len);
+  return route_[k].forward ? a : len - a;
+}
+
+void VehicleMotion::moved_to(double t) {
+  DrivenPiece& p = driven_.back();
+  p.to_m = from_end(index_, along_m_);
+  p.end_s = t;
+}
+
+void VehicleMotion::pass_node(double t) {
+  // Called before enter_next: the piece ends at the exit node, the next starts at its entry node
+  // (the same node), or continues the last piece when it is the same segment in the same direction.
+  DrivenPiece& p = driven_.back();
+  p.to_m = from_end(index_, map_->segments[route_[index_].segment].length_m);
+  p.end_s = t;
+  const DirectedSegment next = route_[index_ + 1];
+  if (next.segment == p.segment && next.forward == p.forward) return;
+  const double len = map_->segments[next.segment].length_m;
+  const double a = next.forward ? 0.0 : len;
+  driven_.push_back(DrivenPiece{next.segment, next.forward, a, a, t, t});
 }
 
 Eigen::Vector2d VehicleMotion::direction(std::size_t k) const {
@@ -97,6 +124,8 @@ void VehicleMotion::enter_next() {
 }
 
 void VehicleMotion::step(double h) {
+  const double t0 = time_s_;
+  time_s_ += h;
   if (parked_) return;
   if (dwell_left_s_ > 0.0) {
     dwell_left_s_ -= h;
@@ -125,28 +154,42 @@ void VehicleMotion::step(double h) {
   const bool stopping = v_end == 0.0;
   if (stopping && ((remaining < 0.05 && speed_mps_ < 0.5) || ds >= remaining)) {
     // At the stop line: stand still, then dwell (a planned stop) or park (end of the route).
+    const double t_stop = ds > remaining && ds > 0.0 ? t0 + h * remaining / ds : time_s_;
     distance_m_ += remaining;
     along_m_ = end_m;
     speed_mps_ = 0.0;
     if (index_ + 1 >= route_.size()) {
       parked_ = true;
+      moved_to(t_stop);
     } else {
       dwell_left_s_ = rng_.uniform(options_.stop_min_s, options_.stop_max_s);
+      pass_node(t_stop);
       enter_next();
+      moved_to(t_stop);
     }
     return;
   }
   along_m_ += ds;
   distance_m_ += ds;
+  // When the step crosses the end of the element: at the time its distance gives (the speed is
+  // nearly constant within a step).
+  const auto crossing_time = [&](double end) {
+    return ds > 0.0 ? std::clamp(time_s_ - h * (along_m_ - end) / ds, t0, time_s_) : time_s_;
+  };
   while (along_m_ >= map_->segments[route_[index_].segment].length_m + corner(index_)) {
+    const double end = map_->segments[route_[index_].segment].length_m + corner(index_);
     if (index_ + 1 >= route_.size()) {
+      const double t_park = crossing_time(end);
       along_m_ = map_->segments[route_[index_].segment].length_m;
       speed_mps_ = 0.0;
       parked_ = true;
-      break;
+      moved_to(t_park);
+      return;
     }
+    pass_node(crossing_time(end));
     enter_next();
   }
+  if (ds > 0.0) moved_to(time_s_);
 }
 
 void VehicleMotion::advance(double dt_s) {

@@ -39,6 +39,17 @@ struct VehicleState {
   bool stopped = false;
 };
 
+/// A stretch of road driven, on the segment's centre line: along positions in metres from the
+/// segment's from end (to_m < from_m when driven against the segment's direction), times in
+/// seconds since the motion started. Consecutive pieces share a point: the same along on the same
+/// segment (a U-turn at a dead end), else the node the two segments share.
+struct DrivenPiece {
+  std::uint32_t segment = 0;  // index into CityMap::segments
+  bool forward = true;        // driven from_node -> to_node
+  double from_m = 0.0, to_m = 0.0;
+  double start_s = 0.0, end_s = 0.0;  // when the vehicle was at from_m (entered), at to_m (last moved)
+};
+
 class VehicleMotion {
  public:
   /// route must not be empty. The vehicle starts at a point of its first segment drawn uniformly
@@ -50,6 +61,13 @@ class VehicleMotion {
   void advance(double dt_s);
   VehicleState state() const;
   double distance_m() const { return distance_m_; }
+  /// The road driven so far, in driving order, at the integration step's resolution: the first
+  /// piece starts at the start point, each segment change passes through the node (the antenna's
+  /// corner cut or overshoot at a junction is a lateral matter: the road driven is node to node),
+  /// a U-turn turns at the dead end's node, the last piece ends at the current (parked) position.
+  /// Consecutive pieces on the same segment in the same direction are merged.
+  const std::vector<DrivenPiece>& driven() const { return driven_; }
+  double time_s() const { return time_s_; }
 
  private:
   void step(double h);
@@ -58,6 +76,12 @@ class VehicleMotion {
   Eigen::Vector2d direction(std::size_t k) const;
   double lane_offset(std::size_t k) const;  // lane centre right of the driving direction
   double wander() const;
+  /// Along from the segment's from end of route element k at `along` in the driving direction,
+  /// clamped to the segment.
+  double from_end(std::size_t k, double along) const;
+  /// Ends the current piece at the exit node at time t and starts the next element's at its entry.
+  void pass_node(double t);
+  void moved_to(double t);  // the current piece now ends at along_m_, time t
   double wander_rate() const;
   /// Where the offset paths of route elements k and k+1 meet, along k from its end node
   /// (negative: before the node): offset * tan(turn / 2); 0 for the last element or a U-turn.
@@ -77,6 +101,8 @@ class VehicleMotion {
   double dwell_left_s_ = 0.0;
   bool parked_ = false;  // end of the route reached
   double distance_m_ = 0.0;
+  double time_s_ = 0.0;
+  std::vector<DrivenPiece> driven_;
 };
 
 }  // namespace urbantoll::sim
