@@ -18,14 +18,14 @@ for f in "$work"/a/*; do
   n=$((n + 1))
 done
 [ "$n" -ge 10 ] || { echo "sim_determinism: FAIL: only $n output files" >&2; exit 1; }
-for f in sim-0001.obs truth.csv labels.csv; do
+for f in sim-0001.obs truth.csv labels.csv route.csv; do
   if cmp -s "$work/a/$f" "$work/c/$f"; then
     echo "sim_determinism: FAIL: $f identical for seeds 7 and 8" >&2
     exit 1
   fi
 done
 # The expected files are there and non-trivial.
-for f in sim-0001.obs sim-0002.obs sim-0003.obs truth.csv labels.csv scenario.json roads.geojson buildings.geojson; do
+for f in sim-0001.obs sim-0002.obs sim-0003.obs truth.csv route.csv sim-0001.route.csv labels.csv scenario.json roads.geojson buildings.geojson; do
   [ -s "$work/a/$f" ] || { echo "sim_determinism: FAIL: $f missing or empty" >&2; exit 1; }
 done
 rows=$(($(wc -l < "$work/a/truth.csv") - 1))

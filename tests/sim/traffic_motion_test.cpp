@@ -1,7 +1,9 @@
 // Tests of the simulator's traffic: routes keep one-way rules and connectivity, given routes are
-// checked, vehicles keep their speed limits and lanes, stop at junctions, and move continuously.
+// checked, vehicles keep their speed limits and lanes, stop at junctions, and move continuously;
+// the road a vehicle drove (its route pieces) is the road its positions moved along.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -129,6 +131,181 @@ TEST(SimTraffic, SameSeedSameDrive) {
     ASSERT_EQ(a.state().enu_m, b.state().enu_m);
   }
   EXPECT_GT(a.distance_m(), 500.0);
+}
+
+/// The distance a vehicle's positions move along the road, measured from its states alone, taken
+/// at every integration step: each position is projected onto its segment's centre line (clamped
+/// to it); consecutive positions on one segment in the same direction of travel (the velocity's
+/// sign along the segment) are that far apart, a reversal on one segment turns at the end it was
+/// heading to (U-turns only at dead ends), a segment change passes through the shared node.
+struct AlongRoad {
+  const map::CityMap* m;
+  bool have = false;
+  std::uint32_t seg = 0;
+  double s = 0.0;
+  int dir = 0;
+  double distance_m = 0.0;
+  double first_s = 0.0;
+
+  Eigen::Vector2d unit(std::uint32_t k) const {
+    const auto& g = m->segments[k];
+    return (m->nodes[g.to_node].en_m - m->nodes[g.from_node].en_m).normalized();
+  }
+  double project(const VehicleState& st) const {
+    const auto& g = m->segments[st.segment];
+    const double a = (st.enu_m.head<2>() - m->nodes[g.from_node].en_m).dot(unit(st.segment));
+    return std::clamp(a, 0.0, g.length_m);
+  }
+  double node_along(std::uint32_t k, std::uint32_t node) const {
+    return m->segments[k].to_node == node ? m->segments[k].length_m : 0.0;
+  }
+  void add(const VehicleState& st) {
+    const double a = project(st);
+    const double v = st.velocity_enu_mps.head<2>().dot(unit(st.segment));
+    // Direction of travel along this segment (unknown while standing on a segment just entered).
+    const int d = st.speed_mps > 0.0 ? (v > 0 ? 1 : -1) : (have && st.segment == seg ? dir : 0);
+    if (!have) {
+      have = true;
+      first_s = a;
+    } else if (st.segment == seg) {
+      if (d != 0 && dir != 0 && d != dir) {
+        const double end = dir > 0 ? m->segments[seg].length_m : 0.0;
+        distance_m += std::abs(end - s) + std::abs(end - a);
+      } else {
+        distance_m += std::abs(a - s);
+      }
+    } else {
+      const auto& p = m->segments[seg];
+      const auto& q = m->segments[st.segment];
+      const std::uint32_t node =
+          (p.from_node == q.from_node || p.from_node == q.to_node) ? p.from_node : p.to_node;
+      distance_m += std::abs(node_along(seg, node) - s) + std::abs(node_along(st.segment, node) - a);
+    }
+    seg = st.segment;
+    s = a;
+    dir = d;
+  }
+};
+
+Eigen::Vector2d point_of(const map::CityMap& m, std::uint32_t k, double along) {
+  const auto& g = m.segments[k];
+  const Eigen::Vector2d a = m.nodes[g.from_node].en_m, b = m.nodes[g.to_node].en_m;
+  return a + (b - a).normalized() * along;
+}
+
+double route_length(const std::vector<DrivenPiece>& pieces) {
+  double l = 0;
+  for (const auto& p : pieces) l += std::abs(p.to_m - p.from_m);
+  return l;
+}
+
+/// Pieces in driving order, each starting where the previous ended (same point of the network),
+/// times contiguous and increasing, directions as the along positions say, none merged away.
+void expect_contiguous(const map::CityMap& m, const std::vector<DrivenPiece>& pieces,
+                       const std::string& what) {
+  ASSERT_FALSE(pieces.empty()) << what;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const DrivenPiece& p = pieces[k];
+    const double len = m.segments[p.segment].length_m;
+    EXPECT_GE(std::min(p.from_m, p.to_m), 0.0) << what << " piece " << k;
+    EXPECT_LE(std::max(p.from_m, p.to_m), len) << what << " piece " << k;
+    EXPECT_TRUE(p.forward ? p.to_m >= p.from_m : p.to_m <= p.from_m) << what << " piece " << k;
+    EXPECT_LE(p.start_s, p.end_s) << what << " piece " << k;
+    if (k == 0) continue;
+    const DrivenPiece& q = pieces[k - 1];
+    EXPECT_FALSE(p.segment == q.segment && p.forward == q.forward) << what << ": unmerged at " << k;
+    EXPECT_LT((point_of(m, p.segment, p.from_m) - point_of(m, q.segment, q.to_m)).norm(), 1e-9)
+        << what << ": gap before piece " << k;
+    EXPECT_DOUBLE_EQ(p.start_s, q.end_s) << what << " piece " << k;
+    if (p.segment == q.segment) {  // a U-turn, at a dead end
+      const auto& g = m.segments[p.segment];
+      const std::uint32_t node = p.from_m == 0.0 ? g.from_node : g.to_node;
+      EXPECT_EQ(m.segments_at_node[node].size(), 1u) << what << " piece " << k;
+    }
+  }
+}
+
+TEST(SimTraffic, DrivenRouteIsTheRoadTheVehicleMovedAlong) {
+  // In at the one-way east arm, stop at the centre, out to the north dead end, U-turn, back
+  // through the centre (stop), out west and park at its end.
+  const map::CityMap m = plus_junction();
+  TrafficOptions o;
+  o.stop_probability = 1.0;
+  const std::vector<std::string> ids = {"arm:e", "arm:n", "arm:n", "arm:w"};
+  VehicleMotion v(m, route_from_ids(m, ids), o, 7);
+  AlongRoad road{&m};
+  road.add(v.state());
+  for (int i = 0; i < 4000; ++i) {
+    v.advance(o.step_s);
+    road.add(v.state());
+  }
+  ASSERT_TRUE(v.state().stopped);
+  const auto& r = v.driven();
+  expect_contiguous(m, r, "plus");
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_EQ(m.segments[r[0].segment].id, "arm:e");
+  EXPECT_TRUE(r[0].forward);
+  EXPECT_NEAR(r[0].from_m, road.first_s, 1e-9);  // the exact start
+  EXPECT_DOUBLE_EQ(r[0].to_m, 200.0);            // to the centre (arm:e's to node)
+  // The U-turn: the north arm out (against it, to its from node, the dead end) and back.
+  EXPECT_EQ(m.segments[r[1].segment].id, "arm:n");
+  EXPECT_EQ(r[2].segment, r[1].segment);
+  EXPECT_FALSE(r[1].forward);
+  EXPECT_TRUE(r[2].forward);
+  EXPECT_DOUBLE_EQ(r[1].from_m, 200.0);
+  EXPECT_DOUBLE_EQ(r[1].to_m, 0.0);  // the turning point
+  EXPECT_DOUBLE_EQ(r[2].from_m, 0.0);
+  EXPECT_DOUBLE_EQ(r[2].to_m, 200.0);
+  // Parked where the vehicle stands, at the west arm's end (its from node).
+  EXPECT_EQ(m.segments[r[3].segment].id, "arm:w");
+  EXPECT_NEAR(r[3].to_m, road.s, 1e-9);
+  EXPECT_DOUBLE_EQ(r[3].to_m, 0.0);
+  EXPECT_LT(r[3].end_s, v.time_s() - 1.0);  // parked before the end
+  EXPECT_NEAR(route_length(r), road.distance_m, 0.01);
+  EXPECT_NEAR(route_length(r), (200.0 - road.first_s) + 600.0, 1e-9);
+}
+
+TEST(SimTraffic, DrivenRouteOfRandomDrives) {
+  // Random routes (corners cut and overrun by the lane offset, stops, U-turns at dead ends,
+  // one-way rules), sampled at every integration step and at 1 Hz: the same route, whose length
+  // is the distance the positions moved along the road.
+  const map::CityMap maps[2] = {testing::square_loop(), plus_junction()};
+  int uturns = 0;
+  for (int mi = 0; mi < 2; ++mi) {
+    const map::CityMap& m = maps[mi];
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      const std::string what = "map " + std::to_string(mi) + " seed " + std::to_string(seed);
+      Random r1(seed), r2(seed);
+      TrafficOptions o;
+      VehicleMotion fine(m, random_route(m, 2500, r1), o, seed * 31);
+      VehicleMotion coarse(m, random_route(m, 2500, r2), o, seed * 31);
+      AlongRoad road{&m};
+      road.add(fine.state());
+      for (int i = 0; i < 300; ++i) {
+        for (int k = 0; k < 20; ++k) {
+          fine.advance(o.step_s);
+          road.add(fine.state());
+        }
+        coarse.advance(1.0);
+      }
+      const auto& a = fine.driven();
+      expect_contiguous(m, a, what);
+      EXPECT_NEAR(a.front().from_m, road.first_s, 1e-9) << what;
+      EXPECT_NEAR(a.back().to_m, road.s, 1e-9) << what;
+      EXPECT_NEAR(route_length(a), road.distance_m, 0.01) << what;
+      EXPECT_GT(route_length(a), 1000.0) << what;
+      const auto& b = coarse.driven();
+      ASSERT_EQ(a.size(), b.size()) << what;
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        EXPECT_EQ(a[k].segment, b[k].segment) << what;
+        EXPECT_NEAR(a[k].from_m, b[k].from_m, 1e-6) << what;
+        EXPECT_NEAR(a[k].to_m, b[k].to_m, 1e-6) << what;
+        EXPECT_NEAR(a[k].end_s, b[k].end_s, 1e-6) << what;
+        if (k > 0 && a[k].segment == a[k - 1].segment) ++uturns;
+      }
+    }
+  }
+  EXPECT_GT(uturns, 0);  // the plus junction's dead ends
 }
 
 }  // namespace
