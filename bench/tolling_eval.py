@@ -44,8 +44,14 @@ the oracle's clip (distance only: no tariff, no evidence policy).
 
 Route metrics (per vehicle, summed over vehicles: length-weighted). A route is a list of pieces
 (segment, from_along_m, to_along_m) in driving order, along measured from the segment's from end
-(to < from: driven against it). The truth route is the oracle's truth path (below) as pieces; the
-system's is `solve --route FILE` (columns vehicle,trip,segment,from_along_m,to_along_m,start_ns,
+(to < from: driven against it). The truth route is the road the simulator drove: the run's
+route.csv (`urbantoll sim`, docs/sim.md: vehicle,segment,from_along_m,to_along_m,start_week,start_tow,
+end_week,end_tow, at the traffic model's own resolution, exact starts, U-turns and parked ends;
+along positions rescaled by roads.geojson's length_m to this network's arc length), or for older
+runs without it the oracle's truth path (below) as pieces, reconstructed from truth.csv; the
+report says which (`truth route:`) and, for route.csv runs, how far the two lengths per vehicle
+differ (max relative difference). The charged-distance truth is the clipped truth path in either
+case. The system's is `solve --route FILE` (columns vehicle,trip,segment,from_along_m,to_along_m,start_ns,
 end_ns,evidence; a solve without --route gives n/a), a baseline's its joined matches.
   Per key (segment, direction of travel) the pieces' along intervals are united: a stretch driven
   twice in the same direction (a loop driven twice) counts its length once per direction, and
@@ -463,7 +469,7 @@ class Roads:
             c0 = feats[0]["geometry"]["coordinates"][0]
             frame = Frame(c0[0], c0[1])
         self.frame = frame
-        self.segs, self.ends, self.oneway, self.cum = {}, {}, {}, {}
+        self.segs, self.ends, self.oneway, self.cum, self.map_len = {}, {}, {}, {}, {}
         self.adj = {}
         for f in feats:
             sid = str(f["properties"]["id"])
@@ -476,6 +482,8 @@ class Roads:
             a, b = self.node(pts[0]), self.node(pts[-1])
             self.ends[sid] = (a, b)
             self.oneway[sid] = bool(f["properties"].get("oneway", False))
+            if f["properties"].get("length_m"):
+                self.map_len[sid] = float(f["properties"]["length_m"])  # the writer's (simulator's) metres
             self.adj.setdefault(a, []).append((b, cum[-1], sid))
             if not self.oneway[sid]:
                 self.adj.setdefault(b, []).append((a, cum[-1], sid))
@@ -649,6 +657,56 @@ def truth_path(roads, rows, stats, pieces_out=None):
                 pieces_out.extend(timed_pieces(pieces, prev[2], t))
         prev = cur
     return path
+
+
+SIM_ROUTE_COLUMNS = ("vehicle", "segment", "from_along_m", "to_along_m", "start_week", "start_tow",
+                     "end_week", "end_tow")
+
+
+def read_sim_route(path, roads):
+    """The simulator's route.csv -> {vehicle: [(segment, from_arc, to_arc, t0_utc_s, t1_utc_s), ...]}
+    in driving order, along positions moved onto this network's arc length (scaled by the
+    segment's arc length / its length_m in roads.geojson, clamped to the segment); None when the
+    file is not the simulator's (other columns)."""
+    with open(path, newline="") as f:
+        rd = csv.DictReader(f)
+        if rd.fieldnames is None or not set(SIM_ROUTE_COLUMNS) <= set(rd.fieldnames):
+            return None
+        out = {}
+        for i, r in enumerate(rd, start=2):
+            sid = r["segment"]
+            if sid not in roads.segs:
+                sys.exit(f"{path}:{i}: segment {sid} not in roads.geojson")
+            length = roads.length(sid)
+            k = length / roads.map_len[sid] if roads.map_len.get(sid) else 1.0
+            try:
+                a = max(0.0, min(length, float(r["from_along_m"]) * k))
+                b = max(0.0, min(length, float(r["to_along_m"]) * k))
+                t0 = utc_seconds(gps_to_utc(int(r["start_week"]), float(r["start_tow"])))
+                t1 = utc_seconds(gps_to_utc(int(r["end_week"]), float(r["end_tow"])))
+            except ValueError as e:
+                sys.exit(f"{path}:{i}: {e}")
+            out.setdefault(r["vehicle"], []).append((sid, a, b, t0, t1))
+    return out
+
+
+def pieces_length(pieces):
+    return sum(abs(p[2] - p[1]) for p in pieces)
+
+
+def compare_route_lengths(sim, rec):
+    """route.csv against the reconstruction from truth.csv, per vehicle in both: (max relative
+    difference of their lengths, its vehicle, max absolute difference m, vehicles compared)."""
+    worst, worst_v, worst_abs, n = 0.0, None, 0.0, 0
+    for v in sorted(set(sim) & set(rec)):
+        ls, lr = pieces_length(sim[v]), pieces_length(rec[v])
+        d = abs(ls - lr)
+        rel = d / lr if lr > 0 else (0.0 if d == 0 else math.inf)
+        n += 1
+        worst_abs = max(worst_abs, d)
+        if worst_v is None or rel > worst:
+            worst, worst_v = rel, v
+    return worst, worst_v, worst_abs, n
 
 
 def timed_pieces(pieces, t0, t1):
@@ -832,7 +890,9 @@ def run_roads(run_dir):
 
 def truth_of_run(run_dir, zones, merge, extra=None):
     """{vehicle: {zone_id: (metres, intervals)}}, step statistics, path lengths, the zones.
-    extra (a dict) receives `roads` (the run's network) and `pieces` ({vehicle: truth route})."""
+    extra (a dict) receives `roads` (the run's network), `pieces` ({vehicle: truth route}: the
+    simulator's route.csv when the run has one, else reconstructed from truth.csv) and
+    `truth_route` (which, and the length comparison of the two)."""
     roads = run_roads(run_dir)
     planar = load_zones(zones, roads.frame, merge)
     by_vehicle = {}
@@ -846,8 +906,29 @@ def truth_of_run(run_dir, zones, merge, extra=None):
         lengths[v] = sum(math.dist(path[i][:2], path[i + 1][:2]) for i in range(len(path) - 1))
         truth[v] = {z.id: clip_truth(z, path) for z in planar}
         truth[v]["_trip"] = iso(gps_to_utc(int(rows[0]["week"]), float(rows[0]["tow"])))
+    route_path = os.path.join(run_dir, "route.csv")
+    sim = read_sim_route(route_path, roads) if os.path.exists(route_path) else None
+    name = os.path.basename(os.path.normpath(run_dir))
+    if sim is None:
+        source = {"source": "reconstructed from truth.csv", "vehicles": len(pieces)}
+    else:
+        worst, worst_v, worst_abs, n = compare_route_lengths(sim, pieces)
+        missing = sorted(set(pieces) - set(sim))
+        if missing:
+            log(f"warning: {name}: route.csv lacks vehicles {missing}: their truth route is reconstructed")
+        source = {"source": "simulator route.csv", "vehicles": len(pieces) - len(missing),
+                  "reconstructed_vehicles": len(missing), "max_rel_length_diff": worst,
+                  "max_rel_length_diff_vehicle": worst_v, "max_abs_length_diff_m": worst_abs}
+        stats["max_route_csv_rel_length_diff"] = max(stats.get("max_route_csv_rel_length_diff", 0.0), worst)
+        log(f"truth route of {name}: simulator route.csv ({n} vehicles); its length vs the reconstruction "
+            f"from truth.csv: max relative difference {worst:.3g} ({worst_v}), max {worst_abs:.3f} m")
+        for v in pieces:
+            if v in sim:
+                pieces[v] = sim[v]
+    if sim is None:
+        log(f"truth route of {name}: reconstructed from truth.csv (no simulator route.csv)")
     if extra is not None:
-        extra.update(roads=roads, pieces=pieces, planar=planar)
+        extra.update(roads=roads, pieces=pieces, planar=planar, truth_route=source)
     return truth, stats, lengths, planar
 
 
@@ -1532,12 +1613,25 @@ def evaluate_city(a, name, configs, seconds_log):
             step_stats[k] = max(step_stats.get(k, 0), v) if k.startswith("max") else step_stats.get(k, 0) + v
         log(f"truth of {sp['name']}: {len(truth)} vehicles in {time.monotonic() - t0:.1f} s")
     zone_ids = [z.id for z in planar]
+    srcs = [inf["truth_route"] for inf in info.values()]
+    from_csv = [x for x in srcs if x["source"] == "simulator route.csv"]
+    truth_route = ("simulator route.csv" if len(from_csv) == len(srcs) else
+                   "reconstructed from truth.csv" if not from_csv else
+                   f"simulator route.csv in {len(from_csv)} of {len(srcs)} runs, else reconstructed from truth.csv")
+    if from_csv:
+        truth_route += (" (length vs the reconstruction from truth.csv: max relative difference "
+                        f"{max(x['max_rel_length_diff'] for x in from_csv):.3g}, max "
+                        f"{max(x['max_abs_length_diff_m'] for x in from_csv):.3f} m per vehicle)")
+        if any(x["reconstructed_vehicles"] for x in from_csv):
+            truth_route += f"; {sum(x['reconstructed_vehicles'] for x in from_csv)} vehicles reconstructed"
+    log(f"{name}: truth route: {truth_route}")
     entered = sum(1 for t, *_ in runs.values() for v in t.values() if any(v[z][0] > 0 for z in zone_ids))
     nveh = sum(len(t) for t, *_ in runs.values())
     fleet = {"city": name, "vehicles": nveh, "by_fleet": ", ".join(f"{k} {n}" for k, n in by_fleet.items()),
              "entered": entered, "not_entered": nveh - entered, "steps": step_stats,
              "seeds": a.seeds, "zones": zone_ids, "zones_file": zones, "tariffs_file": tariffs,
-             "zone_info": zinfo}
+             "zone_info": zinfo, "truth_route": truth_route,
+             "truth_route_runs": {rn: inf["truth_route"] for rn, inf in info.items()}}
     log(f"{name}: {nveh} vehicles ({fleet['by_fleet']}); entered a zone: {entered}; truth steps: {step_stats}")
     for rn, (truth, _s, lengths, _d) in runs.items():
         for v in sorted(truth):
@@ -1641,7 +1735,8 @@ def write_reports(a, done, seconds_log, final):
                  f"{fmt(zi.get('road_fraction'), 1, 100)} % of {fmt(zi.get('road_m', float('nan')) / 1000, 2)} km of road inside")
         simline = "; ".join(f"{k} {v['vehicles']} x {v['duration']} s in {v['seconds']:.0f} s"
                             for k, v in seconds_log.items() if k in c["runs"]) or "cached"
-        parts += [f"### {name}", "", f"{zline}; sims: {simline}.", ""]
+        parts += [f"### {name}", "", f"{zline}; sims: {simline}; truth route: "
+                  f"{f.get('truth_route', 'reconstructed from truth.csv')}.", ""]
         if c["results"]:
             parts += [markdown(c["results"], f, c["source"]), ""]
             for cfg in c["results"]:
@@ -1781,6 +1876,47 @@ def self_test(zones_path, tariffs_path=None):
         gps_to_utc(1590, 103)) + 40.0 / 60.0, 1e-9)
     _p, chains2, st2 = matched_route(roads, rows, break_unmatched=True)
     check("  --baseline-break-unmatched: the unmatched fix breaks too", len(chains2), 3, 0)
+    # the simulator's route.csv as the truth route, against the reconstruction from truth.csv:
+    # round the one-way loop's corner w:0 -> w:1, then along x:0 and a U-turn at its dead end
+    # between two epochs (the reconstruction, epoch to epoch, misses the 2 x 5 m to the turning point)
+    trows = []
+    for i, (sg, al, lat) in enumerate([("w:0", 10, 0), ("w:0", 50, 0), ("w:0", 90, 0), ("w:1", 30, 0),
+                                       ("x:0", 20, -2), ("x:0", 60, -2), ("x:0", 95, -2), ("x:0", 85, 2)]):
+        x, y = roads.point_at(sg, al)
+        if sg == "x:0":  # east along y = 100: right of travel = south; the U-turn's lane is north
+            y -= lat
+        lon, lat_deg = f0.lonlat(x, y)
+        trows.append({"vehicle": "v1", "segment": sg, "lon": str(lon), "lat": str(lat_deg),
+                      "lateral": str(-lat if sg == "x:0" else 0), "week": "1590", "tow": str(100 + i)})
+    rec = []
+    truth_path(roads, trows[:4], {}, rec)
+    rec2 = []
+    truth_path(roads, trows[4:], {}, rec2)
+    check("reconstruction: corner w:0 -> w:1 via the node", pieces_length(rec), 90 + 30, 1e-6)
+    check("reconstruction: U-turn between epochs cut short", pieces_length(rec2), 40 + 35 + 10, 1e-6)
+    with tempfile.TemporaryDirectory() as td:
+        rp_ = os.path.join(td, "route.csv")
+        with open(rp_, "w") as f:
+            f.write(",".join(SIM_ROUTE_COLUMNS) + "\n")
+            for v, sg, a_, b_, t0, t1 in [("v1", "w:0", 10, 100, 100, 102.2), ("v1", "w:1", 0, 30, 102.2, 103),
+                                          ("v2", "x:0", 20, 100, 100, 102.4), ("v2", "x:0", 100, 85, 102.4, 103)]:
+                f.write(f"{v},{sg},{a_ * 1.0001:.3f},{b_ * 1.0001:.3f},1590,{t0},1590,{t1}\n")
+        saved = dict(roads.map_len)
+        roads.map_len.update({k: roads.length(k) * 1.0001 for k in roads.segs})  # the writer's metres
+        sim = read_sim_route(rp_, roads)
+        roads.map_len = saved
+        check("route.csv read: vehicles", len(sim), 2, 0)
+        check("  along rescaled to the network (and clamped)", sim["v1"][0][2], 100.0, 1e-9)
+        check("  v1 length", pieces_length(sim["v1"]), 120.0, 2e-3)
+        check("  v2 length: the U-turn's turning point", pieces_length(sim["v2"]), 95.0, 2e-3)
+        check("  start time", sim["v1"][1][3], utc_seconds(gps_to_utc(1590, 102.2)), 1e-9)
+        worst, wv, wabs, n = compare_route_lengths(sim, {"v1": rec, "v2": rec2})
+        check("  length vs reconstruction: max relative difference", worst, 10.0 / 85.0, 3e-5)
+        check("  ... of the U-turn vehicle, metres", wabs, 10.0, 2e-3)
+        print(f"       (worst vehicle {wv}, {n} compared)")
+        with open(rp_, "w") as f:
+            f.write("vehicle,trip,segment,from_along_m,to_along_m,start_ns,end_ns,evidence\n")
+        check("  solve's route.csv is not the simulator's", read_sim_route(rp_, roads) is None, True, 0)
     # the drawn zone: a rotated, elongated grid (12 x 5 streets, 80 m blocks)
     rot = math.radians(29.0)
     rp = lambda x, y: (x * math.cos(rot) - y * math.sin(rot), x * math.sin(rot) + y * math.cos(rot))
