@@ -32,6 +32,7 @@ VehicleMotion::VehicleMotion(const map::CityMap& m, std::vector<DirectedSegment>
   stop_planned_ = end < m.segments_at_node.size() && m.segments_at_node[end].size() >= 3 &&
                   rng_.uniform() < options.stop_probability;
   const double a = from_end(0, along_m_);
+  driven_.reserve(route_.size());  // at most a piece per route element: no allocation while driving
   driven_.push_back(DrivenPiece{route_[0].segment, route_[0].forward, a, a, 0.0, 0.0});
 }
 
