@@ -14,10 +14,6 @@ namespace urbantoll::charging {
 
 namespace {
 
-std::int64_t interpolate_ns(std::int64_t t0, std::int64_t t1, double fraction) {
-  return t0 + static_cast<std::int64_t>(std::llround(static_cast<double>(t1 - t0) * fraction));
-}
-
 void push_piece(std::vector<map::PathPiece>& out, std::uint32_t key, double from_m, double to_m) {
   if (from_m != to_m) out.push_back({key, from_m, to_m});
 }
@@ -223,21 +219,13 @@ void DecodedPath::on_settled(const matching::SettledFix& s, std::vector<PathStep
                                                                     position_uncertainty_m(fix, options_))
                                                          : std::max(0.0, length_m - proven_m);
   ++steps_;
-  double along = 0.0;
-  for (const map::PathPiece& q : *pieces) {
-    TimedPiece t;
-    t.piece = q;
-    t.start_ns = interpolate_ns(last_.time_ns, fix.time_ns, along / length_m);
-    along += q.length_m();
-    t.end_ns = interpolate_ns(last_.time_ns, fix.time_ns, along / length_m);
-    t.evidence = evidence;
-    t.step = steps_;
-    t.failed_start = e0.failed;
-    t.failed_end = e1.failed;
-    t.uncertainty_m = uncertainty_m;
-    step.pieces.push_back(t);
-  }
-  step.pieces.back().end_ns = fix.time_ns;
+  TimedPiece like;
+  like.evidence = evidence;
+  like.step = steps_;
+  like.failed_start = e0.failed;
+  like.failed_end = e1.failed;
+  like.uncertainty_m = uncertainty_m;
+  append_step(*pieces, last_.time_ns, fix.time_ns, like, step.pieces);
   anchor(s, fix);
   out.push_back(std::move(step));
 }

@@ -17,10 +17,6 @@ double path_length_m(const std::vector<map::PathPiece>& pieces) {
   return sum;
 }
 
-std::int64_t interpolate_ns(std::int64_t t0, std::int64_t t1, double fraction) {
-  return t0 + static_cast<std::int64_t>(std::llround(static_cast<double>(t1 - t0) * fraction));
-}
-
 }  // namespace
 
 PathBuilder::PathBuilder(const map::RoadNetwork& network, const ChargingOptions& options)
@@ -136,21 +132,13 @@ PathStep PathBuilder::join(const ChargeFix& fix, double dt_s) {
   const double uncertainty_m =
       std::max(position_uncertainty_m(last_, options_), position_uncertainty_m(fix, options_));
   ++steps_;
-  double s = 0.0;
-  for (const map::PathPiece& p : *path) {
-    TimedPiece t;
-    t.piece = p;
-    t.start_ns = interpolate_ns(last_.time_ns, fix.time_ns, s / length_m);
-    s += p.length_m();
-    t.end_ns = interpolate_ns(last_.time_ns, fix.time_ns, s / length_m);
-    t.evidence = evidence;
-    t.step = steps_;
-    t.failed_start = e0.failed;
-    t.failed_end = e1.failed;
-    t.uncertainty_m = uncertainty_m;
-    step.pieces.push_back(t);
-  }
-  step.pieces.back().end_ns = fix.time_ns;
+  TimedPiece like;
+  like.evidence = evidence;
+  like.step = steps_;
+  like.failed_start = e0.failed;
+  like.failed_end = e1.failed;
+  like.uncertainty_m = uncertainty_m;
+  append_step(*path, last_.time_ns, fix.time_ns, like, step.pieces);
   anchor(fix);
   return step;
 }

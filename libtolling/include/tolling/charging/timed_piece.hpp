@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
+#include <vector>
 
 #include "tolling/charging/charge_record.hpp"
 #include "tolling/map/road_network.hpp"
@@ -17,6 +19,12 @@ struct TimedPiece {
   std::uint8_t failed_start = 0, failed_end = 0;  // Criterion bits missed by the step's two fixes
   double uncertainty_m = 0.0;  // the larger position uncertainty of the step's two fixes (lower_bound)
 };
+
+/// Appends the pieces of one step driven between two fixes at t0_ns and t1_ns, timed linearly in
+/// distance along them (the last one ending exactly at t1_ns), each with `like`'s evidence, step,
+/// failed criteria and uncertainty. Nothing for no pieces.
+void append_step(std::span<const map::PathPiece> pieces, std::int64_t t0_ns, std::int64_t t1_ns,
+                 const TimedPiece& like, std::vector<TimedPiece>& out);
 
 /// GPS ns at distance s_m from the piece's start (clamped to the piece), linear in distance.
 std::int64_t time_at_ns(const TimedPiece& p, double s_m);
