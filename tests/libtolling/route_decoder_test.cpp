@@ -256,6 +256,33 @@ TEST(RouteDecoder, ALoopNoFilterSpeedExplainsIsAGapNotABridge) {
   EXPECT_EQ(d.gaps[0].reason, "no_route");
 }
 
+TEST(RouteDecoder, AWindowThatNeverAgreesIsSettledByItsBestPathAcrossABreak) {
+  // Two parallel one-way roads a and b 6 m apart and a third, c, 20 m away, joined nowhere. Fixes
+  // midway between a and b never tell those two apart, so their paths never meet; then the fixes
+  // move onto c, which only a break reaches. The window (4 epochs here) is settled by its best
+  // path, across that break, while a and b stay alive.
+  CityMap m;
+  m.origin = {51.5 * urbantoll::test::kDegRad, -0.1 * urbantoll::test::kDegRad, 45.0};
+  m.nodes = {{0, {0.0, 0.0}},    {0, {1000.0, 0.0}}, {0, {0.0, 6.0}},
+             {0, {1000.0, 6.0}}, {0, {0.0, 23.0}},   {0, {1000.0, 23.0}}};
+  m.segments.push_back(urbantoll::test::road(m, "a:0", 0, 1, true));
+  m.segments.push_back(urbantoll::test::road(m, "b:0", 2, 3, true));
+  m.segments.push_back(urbantoll::test::road(m, "c:0", 4, 5, true));
+  urbantoll::map::build_segments_at_node(m);
+  const RoadNetwork net(std::move(m));
+  std::vector<ChargeFix> fixes;
+  for (int i = 0; i < 30; ++i)
+    fixes.push_back(fix_at(net, {10.0 + 10.0 * i, i < 10 ? 3.0 : 23.0}, kT0 + i * kSecond_ns, {10.0, 0.0}));
+  ChargingOptions o;
+  o.route.max_window = 4;
+  o.route.margin_lag = 1;
+  const Decoded d = decode(net, fixes, o);
+  ASSERT_EQ(d.gaps.size(), 1u);
+  EXPECT_EQ(d.gaps[0].reason, "no_route");
+  EXPECT_NEAR(d.on(net, "c:"), 190.0, 1.0);
+  EXPECT_NEAR(d.length(), 90.0 + 190.0, 1.0);
+}
+
 TEST(RouteDecoder, DirectedRouteDistances) {
   const RoadNetwork net(urbantoll::test::straight_road(3, 100.0));
   const auto key = [&](const char* id) { return *net.key_of(id); };

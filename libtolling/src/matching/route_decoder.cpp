@@ -303,8 +303,7 @@ void RouteDecoder::settle_converged(std::vector<SettledFix>& out) {
     // The best path ending now decides the older half; the rest is re-decoded from that point.
     int k = best_of(window_.back());
     const std::size_t keep = first + (window_.size() - first) / 2;
-    for (std::size_t m = window_.size() - 1; m >= keep; --m)
-      k = window_[m].nodes[static_cast<std::size_t>(k)].back;
+    for (std::size_t m = window_.size() - 1; m >= keep; --m) k = predecessor(m, k);
     settle(keep, k, out);
     // The root now holds one state: the layers after it follow from it alone.
     Layer& root = window_.front();
