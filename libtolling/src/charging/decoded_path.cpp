@@ -43,15 +43,14 @@ std::optional<std::vector<map::PathPiece>> route_pieces(const map::RoadNetwork& 
     if (from.dir != to.dir || ahead > 0.0) push_piece(out, from.key, from.along_m, to.along_m);
     return out;
   }
-  const double from_len = network.segment_length_m(from.key), to_len = network.segment_length_m(to.key);
-  const double exit_m = from.dir > 0 ? from_len : 0.0, entry_m = to.dir > 0 ? 0.0 : to_len;
-  const double rest_m = max_m - std::fabs(exit_m - from.along_m) - std::fabs(to.along_m - entry_m);
+  const matching::Handover h = matching::handover(network, from, to);
+  const double rest_m = max_m - h.exit_m - h.enter_m;
   if (rest_m < 0.0) return std::nullopt;
-  const auto between = network.route_path({from.key, exit_m}, {to.key, entry_m}, rest_m);
+  const auto between = network.route_path(h.exit, h.entry, rest_m);
   if (!between) return std::nullopt;
-  push_piece(out, from.key, from.along_m, exit_m);
+  push_piece(out, from.key, from.along_m, h.exit.along_m);
   for (const map::PathPiece& p : *between) push_piece(out, p.key, p.from_along_m, p.to_along_m);
-  push_piece(out, to.key, entry_m, to.along_m);
+  push_piece(out, to.key, h.entry.along_m, to.along_m);
   return out;
 }
 
@@ -153,9 +152,9 @@ void DecodedPath::on_settled(const matching::SettledFix& s, std::vector<PathStep
   // A vehicle whose filter says it stands has not moved, whatever its fixes' noise says.
   const bool stopped =
       last_.speed_mps < options_.stopped_speed_mps && fix.speed_mps < options_.stopped_speed_mps;
-  const auto pieces =
-      stopped ? std::optional<std::vector<map::PathPiece>>(std::vector<map::PathPiece>{})
-              : route_pieces(network_, end_, s.state, options_.max_speed_mps * dt_s + options_.route_slack_m);
+  const double reach_m = options_.max_speed_mps * dt_s + options_.route_slack_m;
+  const auto pieces = stopped ? std::optional<std::vector<map::PathPiece>>(std::vector<map::PathPiece>{})
+                              : route_pieces(network_, end_, s.state, reach_m);
   if (!pieces) {
     step.gap = gap(fix, s.state, "implausible_speed", p.skipped, -1.0);
     anchor(s, fix);
@@ -179,7 +178,6 @@ void DecodedPath::on_settled(const matching::SettledFix& s, std::vector<PathStep
   // The evidence: is this step's length certain? It is where the route is (its lead over any
   // rival at both ends, ChargingOptions::certain_margin).
   const FixEvidence e0 = assess(last_, options_), e1 = assess(fix, options_);
-  const double reach_m = options_.max_speed_mps * dt_s + options_.route_slack_m;
   // Where the route is unsure, the rival routes of this step (from the rival at either end, or
   // between the two rivals) say how unsure its length is: within certain_length_m (or the
   // fraction) of the decoded length, the metres are good (a parallel piece through the same

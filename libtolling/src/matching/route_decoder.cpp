@@ -53,6 +53,17 @@ std::string RouteDecoderSummary::to_string() const {
          std::to_string(forced) + ", most held " + std::to_string(max_held);
 }
 
+Handover handover(const map::RoadNetwork& network, const RouteState& from, const RouteState& to) {
+  Handover h;
+  h.from_length_m = network.segment_length_m(from.key);
+  h.to_length_m = network.segment_length_m(to.key);
+  h.exit = {from.key, from.dir > 0 ? h.from_length_m : 0.0};
+  h.entry = {to.key, to.dir > 0 ? 0.0 : h.to_length_m};
+  h.exit_m = std::max(from.dir > 0 ? h.from_length_m - from.along_m : from.along_m, 0.0);
+  h.enter_m = std::max(to.dir > 0 ? to.along_m : h.to_length_m - to.along_m, 0.0);
+  return h;
+}
+
 double directed_route_m(const map::RoadNetwork& network, const RouteState& from, const RouteState& to,
                         double max_m, double backward_tolerance_m, bool* u_turn) {
   if (u_turn) *u_turn = false;
@@ -66,31 +77,26 @@ double directed_route_m(const map::RoadNetwork& network, const RouteState& from,
       return back > max_m ? gnss::kUnreachable_m : back;
     }
   }
-  const double from_len = network.segment_length_m(from.key), to_len = network.segment_length_m(to.key);
-  const double exit_m = from.dir > 0 ? from_len - from.along_m : from.along_m;
-  const double enter_m = to.dir > 0 ? to.along_m : to_len - to.along_m;
-  const double rest_m = max_m - std::max(exit_m, 0.0) - std::max(enter_m, 0.0);
+  const Handover h = handover(network, from, to);
+  const double rest_m = max_m - h.exit_m - h.enter_m;
   if (rest_m < 0.0) return gnss::kUnreachable_m;
-  const gnss::RoadPosition exit{from.key, from.dir > 0 ? from_len : 0.0};
-  const gnss::RoadPosition entry{to.key, to.dir > 0 ? 0.0 : to_len};
-  const double between_m = network.route_distance_m(exit, entry, rest_m);
+  const double between_m = network.route_distance_m(h.exit, h.entry, rest_m);
   if (!std::isfinite(between_m)) return gnss::kUnreachable_m;
   // The shortest way may turn back at the exit node along the segment just left, or reach the
   // entry node along the segment entered and turn there: a U-turn at a node (a 3 m junction stub
   // would otherwise be a free way back). Only a two-way segment at least as long as the way.
   if (u_turn) {
-    const auto via = [&](std::uint32_t key, double len, double at, const gnss::RoadPosition& a,
+    const auto via = [&](std::uint32_t key, double len, const gnss::RoadPosition& a,
                          const gnss::RoadPosition& b) {
       if (network.segment(key).oneway || between_m < len - 1e-9) return false;
-      (void)at;
       const double rest = network.route_distance_m(a, b, rest_m);
       return std::isfinite(rest) && std::fabs(len + rest - between_m) < 1e-6;
     };
-    const gnss::RoadPosition back{from.key, from.dir > 0 ? 0.0 : from_len};
-    const gnss::RoadPosition far{to.key, to.dir > 0 ? to_len : 0.0};
-    *u_turn = via(from.key, from_len, exit_m, back, entry) || via(to.key, to_len, enter_m, exit, far);
+    const gnss::RoadPosition back{from.key, from.dir > 0 ? 0.0 : h.from_length_m};
+    const gnss::RoadPosition far{to.key, to.dir > 0 ? h.to_length_m : 0.0};
+    *u_turn = via(from.key, h.from_length_m, back, h.entry) || via(to.key, h.to_length_m, h.exit, far);
   }
-  return std::max(exit_m, 0.0) + between_m + std::max(enter_m, 0.0);
+  return h.exit_m + between_m + h.enter_m;
 }
 
 RouteDecoder::RouteDecoder(const map::RoadNetwork& network, const RouteDecoderOptions& options)
@@ -137,12 +143,7 @@ bool RouteDecoder::candidates(const RouteFix& fix, Layer& layer) {
   return !layer.nodes.empty();
 }
 
-double RouteDecoder::transition(const Layer& prev, const Node& from, const Layer& cur, const Node& to) const {
-  const double dt_s = static_cast<double>(cur.time_ns - prev.time_ns) * 1e-9;
-  const double travelled_m = prev.speed_mps >= 0.0 && cur.speed_mps >= 0.0
-                                 ? 0.5 * (prev.speed_mps + cur.speed_mps) * dt_s
-                                 : (cur.en_m - prev.en_m).norm();
-  const double reach_m = options_.max_speed_mps * dt_s + options_.route_slack_m;
+double RouteDecoder::transition(const Node& from, const Node& to, double travelled_m, double reach_m) const {
   bool u_turn = false;
   const double route_m =
       directed_route_m(network_, from.state, to.state, reach_m, options_.backward_tolerance_m, &u_turn);
@@ -154,35 +155,30 @@ double RouteDecoder::transition(const Layer& prev, const Node& from, const Layer
 
 bool RouteDecoder::link(Layer& cur) {
   const Layer& prev = window_.back();
+  // What the filter says was travelled, and the farthest route, are the same for every pair.
+  const double dt_s = static_cast<double>(cur.time_ns - prev.time_ns) * 1e-9;
+  const double travelled_m = prev.speed_mps >= 0.0 && cur.speed_mps >= 0.0
+                                 ? 0.5 * (prev.speed_mps + cur.speed_mps) * dt_s
+                                 : (cur.en_m - prev.en_m).norm();
+  const double reach_m = options_.max_speed_mps * dt_s + options_.route_slack_m;
+  // The forward scores take each transition at full precision; cur.trans keeps it as a float
+  // for the backward messages and a forced settlement's re-decoding (relax).
+  const double prev_best = best_score(prev);
   bool any = false;
-  const int prev_best_node = best_of(prev);
-  const double prev_best =
-      prev_best_node >= 0 ? prev.nodes[static_cast<std::size_t>(prev_best_node)].score : kImpossible;
   for (std::size_t j = 0; j < cur.nodes.size(); ++j) {
     Node& to = cur.nodes[j];
     to.score = kImpossible;
     to.back = -1;
     for (std::size_t i = 0; i < prev.nodes.size(); ++i) {
       const Node& from = prev.nodes[i];
-      double t = kImpossible;
-      if (from.score != kImpossible) t = transition(prev, from, cur, to);
+      const double t = from.score == kImpossible ? kImpossible : transition(from, to, travelled_m, reach_m);
       cur.trans[j * kMaxStates + i] = t == kImpossible ? kImpossibleF : static_cast<float>(t);
-      if (t == kImpossible) continue;
-      if (from.score + t > to.score) {
+      if (t != kImpossible && from.score + t > to.score) {
         to.score = from.score + t;
         to.back = static_cast<std::int8_t>(i);
       }
     }
-    // The chain may break before this state instead (a route no state explains): the best
-    // previous score less break_cost.
-    if (prev_best != kImpossible && prev_best - options_.break_cost > to.score) {
-      to.score = prev_best - options_.break_cost;
-      to.back = kRestart;
-    }
-    if (to.score != kImpossible) {
-      to.score += to.emission;
-      any = true;
-    }
+    any |= close_node(prev_best, to);
   }
   if (!any) return false;
   const double top = cur.nodes[static_cast<std::size_t>(best_of(cur))].score;
@@ -191,9 +187,46 @@ bool RouteDecoder::link(Layer& cur) {
   return true;
 }
 
+bool RouteDecoder::relax(const Layer& prev, Layer& cur) const {
+  const double prev_best = best_score(prev);
+  bool any = false;
+  for (std::size_t j = 0; j < cur.nodes.size(); ++j) {
+    Node& to = cur.nodes[j];
+    to.score = kImpossible;
+    to.back = -1;
+    for (std::size_t i = 0; i < prev.nodes.size(); ++i) {
+      const float t = cur.trans[j * kMaxStates + i];
+      if (prev.nodes[i].score == kImpossible || t == kImpossibleF) continue;
+      if (prev.nodes[i].score + t > to.score) {
+        to.score = prev.nodes[i].score + t;
+        to.back = static_cast<std::int8_t>(i);
+      }
+    }
+    any |= close_node(prev_best, to);
+  }
+  return any;
+}
+
+bool RouteDecoder::close_node(double prev_best, Node& to) const {
+  // The chain may break before this state instead (a route no state explains): the best
+  // previous score less break_cost.
+  if (prev_best != kImpossible && prev_best - options_.break_cost > to.score) {
+    to.score = prev_best - options_.break_cost;
+    to.back = kRestart;
+  }
+  if (to.score == kImpossible) return false;
+  to.score += to.emission;
+  return true;
+}
+
 int RouteDecoder::predecessor(std::size_t l, int k) const {
   const int b = window_[l].nodes[static_cast<std::size_t>(k)].back;
   return b == kRestart ? best_of(window_[l - 1]) : b;
+}
+
+double RouteDecoder::best_score(const Layer& layer) {
+  const int k = best_of(layer);
+  return k >= 0 ? layer.nodes[static_cast<std::size_t>(k)].score : kImpossible;
 }
 
 int RouteDecoder::best_of(const Layer& layer) {
@@ -309,30 +342,7 @@ void RouteDecoder::settle_converged(std::vector<SettledFix>& out) {
     Layer& root = window_.front();
     for (int n = 0; n < static_cast<int>(root.nodes.size()); ++n)
       if (n != k) root.nodes[static_cast<std::size_t>(n)].score = kImpossible;
-    for (std::size_t m = 1; m < window_.size(); ++m) {
-      Layer& cur = window_[m];
-      const Layer& prev = window_[m - 1];
-      for (std::size_t j = 0; j < cur.nodes.size(); ++j) {
-        Node& to = cur.nodes[j];
-        to.score = kImpossible;
-        to.back = -1;
-        double prev_best = kImpossible;
-        for (std::size_t i = 0; i < prev.nodes.size(); ++i) {
-          prev_best = std::max(prev_best, prev.nodes[i].score);
-          const float t = cur.trans[j * kMaxStates + i];
-          if (prev.nodes[i].score == kImpossible || t == kImpossibleF) continue;
-          if (prev.nodes[i].score + t > to.score) {
-            to.score = prev.nodes[i].score + t;
-            to.back = static_cast<std::int8_t>(i);
-          }
-        }
-        if (prev_best != kImpossible && prev_best - options_.break_cost > to.score) {
-          to.score = prev_best - options_.break_cost;
-          to.back = kRestart;
-        }
-        if (to.score != kImpossible) to.score += to.emission;
-      }
-    }
+    for (std::size_t m = 1; m < window_.size(); ++m) relax(window_[m - 1], window_[m]);
   }
 }
 

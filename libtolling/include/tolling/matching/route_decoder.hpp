@@ -116,6 +116,15 @@ struct RouteDecoderSummary {
   std::string to_string() const;
 };
 
+/// Where a route between two directed states on different segments leaves the first (the end it
+/// drives towards) and enters the second (the end it comes in by), and the metres it drives on each.
+struct Handover {
+  gnss::RoadPosition exit, entry;
+  double exit_m = 0.0, enter_m = 0.0;
+  double from_length_m = 0.0, to_length_m = 0.0;
+};
+Handover handover(const map::RoadNetwork& network, const RouteState& from, const RouteState& to);
+
 /// Route distance driven from `from` (leaving it in its direction) to `to` (arriving in its
 /// direction), at most max_m, with a U-turn on one segment allowed when `u_turn` (its cost is the
 /// caller's). kUnreachable_m when none.
@@ -160,12 +169,19 @@ class RouteDecoder {
 
   bool candidates(const RouteFix& fix, Layer& layer);
   float emission(const RouteFix& fix, const RouteState& s) const;
-  double transition(const Layer& prev, const Node& from, const Layer& cur, const Node& to) const;
+  double transition(const Node& from, const Node& to, double travelled_m, double reach_m) const;
+  /// The Viterbi step into `cur` from `prev` over the transitions in cur.trans: each node's best
+  /// predecessor or a break (break_cost), plus its emission. False when no node is reachable.
+  bool relax(const Layer& prev, Layer& cur) const;
+  /// A node's score once its best predecessor is known: a break instead where that costs less,
+  /// then its emission. False when it stays unreachable.
+  bool close_node(double prev_best, Node& to) const;
   bool link(Layer& cur);
   void settle_converged(std::vector<SettledFix>& out);
   /// Settles window_[0 .. count) along the path ending in node `last` of window_[count - 1].
   void settle(std::size_t count, int last, std::vector<SettledFix>& out);
   static int best_of(const Layer& layer);
+  static double best_score(const Layer& layer);  // kImpossible when no node is reachable
   /// The node of layer l - 1 that node k of layer l follows (a break follows the best one).
   int predecessor(std::size_t l, int k) const;
   static constexpr std::int8_t kRestart = -2;  // Node::back: the chain broke before this node
