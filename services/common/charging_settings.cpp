@@ -81,11 +81,7 @@ std::vector<std::string> check_coverage(const zones::ZoneSet& zone_set, const ch
     if (z < 0) continue;  // refused by check_tariff_zones before
     const auto zi = static_cast<std::size_t>(z);
     priced.push_back(id);
-    const zones::LonLatBox b = zones::lon_lat_box(zone_set.zones()[zi]);
-    if (!b.empty()) {
-      priced_box.add(b.west_deg, b.south_deg);
-      priced_box.add(b.east_deg, b.north_deg);
-    }
+    priced_box.add(zones::lon_lat_box(zone_set.zones()[zi]));
     if (!c.reached[zi]) missed.push_back(zi);
   }
   if (missed.empty()) return {};

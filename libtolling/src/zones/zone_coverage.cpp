@@ -4,21 +4,23 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <numbers>
 
+#include "gnss/core/constants.hpp"
 #include "tolling/map/local_frame.hpp"
 
 namespace urbantoll::zones {
-
-namespace {
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-}  // namespace
 
 void LonLatBox::add(double lon_deg, double lat_deg) {
   west_deg = std::min(west_deg, lon_deg);
   east_deg = std::max(east_deg, lon_deg);
   south_deg = std::min(south_deg, lat_deg);
   north_deg = std::max(north_deg, lat_deg);
+}
+
+void LonLatBox::add(const LonLatBox& other) {
+  if (other.empty()) return;
+  add(other.west_deg, other.south_deg);
+  add(other.east_deg, other.north_deg);
 }
 
 bool LonLatBox::intersects(const LonLatBox& o) const {
@@ -46,12 +48,7 @@ LonLatBox lon_lat_box(const Zone& zone) {
 
 LonLatBox lon_lat_box(const ZoneSet& zones) {
   LonLatBox box;
-  for (const auto& z : zones.zones()) {
-    const LonLatBox b = lon_lat_box(z);
-    if (b.empty()) continue;
-    box.add(b.west_deg, b.south_deg);
-    box.add(b.east_deg, b.north_deg);
-  }
+  for (const auto& z : zones.zones()) box.add(lon_lat_box(z));
   return box;
 }
 
@@ -64,7 +61,7 @@ LonLatBox road_box(const map::CityMap& map) {
       if (n >= map.nodes.size() || seen[n]) continue;
       seen[n] = true;
       const gnss::Geodetic g = frame.to_geodetic(map.nodes[n].en_m);
-      box.add(g.lon_rad * kRadToDeg, g.lat_rad * kRadToDeg);
+      box.add(g.lon_rad * gnss::kRadToDeg, g.lat_rad * gnss::kRadToDeg);
     }
   }
   return box;

@@ -21,6 +21,8 @@ struct LonLatBox {
 
   bool empty() const { return !(west_deg <= east_deg && south_deg <= north_deg); }
   void add(double lon_deg, double lat_deg);
+  /// Grows to cover `other` too (an empty one adds nothing).
+  void add(const LonLatBox& other);
   /// Closed boxes: touching counts. False when either is empty.
   bool intersects(const LonLatBox& other) const;
   /// "lon -0.1553..-0.0731, lat 51.4981..51.5287" (4 decimals, about 10 m), or "empty".
