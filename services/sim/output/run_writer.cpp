@@ -118,8 +118,10 @@ void RunWriter::write_route(std::size_t vehicle, const std::vector<DrivenPiece>&
   if (finished_) throw std::logic_error("RunWriter: write_route after finish");
   if (vehicle >= ids_.size()) throw std::invalid_argument("RunWriter: unknown vehicle index");
   routes_ = true;
-  append_route_rows(route_.buffer, ids_[vehicle], pieces, *map_, start);
-  append_route_rows(vehicle_route_[vehicle].buffer, ids_[vehicle], pieces, *map_, start);
+  std::string rows;  // the same lines in the fleet's file and the vehicle's: formatted once
+  append_route_rows(rows, ids_[vehicle], pieces, *map_, start);
+  route_.buffer += rows;
+  vehicle_route_[vehicle].buffer += rows;
   append(route_, false);
   append(vehicle_route_[vehicle], false);
 }
